@@ -18,6 +18,8 @@ variants 1.b-4.b (Section 5.4).  Quantities (eq. (3.2)):
 from dataclasses import dataclass, field as dc_field
 from fractions import Fraction
 
+from .scheme import subscript
+
 __all__ = ["Claim", "fourier_sum", "table3", "sigma", "symmetry_claim", "reality_claim",
            "SIGMA_MIN", "condition_name"]
 
@@ -143,11 +145,10 @@ def symmetry_claim(weights):
     bad = []
     for family, shift in (("alpha", 2), ("beta", 3), ("gamma", 2)):
         vals = weights.values[family]
-        sub = 1 if family == "gamma" else 0
         for j in range(1, N + 1):
             jm = _mirror(j, N, shift)
             if j < jm and vals[j - 1] != vals[jm - 1]:
-                bad.append(f"{family}_{2 * j - sub} != {family}_{2 * jm - sub}")
+                bad.append(f"{family}_{subscript(family, j)} != {family}_{subscript(family, jm)}")
     return Claim("symmetry", "reflection symmetry of the rules (Section 2, NOTES section 1)",
                  EXACT, not bad, {}, "; ".join(bad))
 

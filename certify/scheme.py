@@ -21,11 +21,10 @@ from pathlib import Path
 from .expr import ExpressionError, conductor, evaluate, evaluate_rational, parse
 from .field import field, lcm
 
-__all__ = ["SchemeError", "Scheme", "Weights", "load_scheme", "scheme_path", "SCHEMES_DIR", "FAMILIES"]
+__all__ = ["SchemeError", "Scheme", "Weights", "load_scheme", "scheme_path", "subscript", "weight_label", "SCHEMES_DIR", "FAMILIES"]
 
 SCHEMES_DIR = Path(__file__).resolve().parent.parent / "schemes"
 FAMILIES = ("alpha", "beta", "gamma")
-_SUBSCRIPT = {"alpha": lambda j: 2 * j - 1, "beta": lambda j: 2 * j - 1, "gamma": lambda j: 2 * j}
 _TOP_KEYS = {"format", "name", "title", "reference", "valence"}
 _VALENCE_KEYS = set(FAMILIES) | {"min_N", "reconstructed", "notes"}
 
@@ -34,9 +33,14 @@ class SchemeError(ValueError):
     """A scheme file that cannot be used; the message is one line and names file and weight."""
 
 
+def subscript(family, j):
+    """The paper's subscript of weight j of a family: 2j-1 for alpha and beta, 2j for gamma."""
+    return 2 * j if family == "gamma" else 2 * j - 1
+
+
 def weight_label(family, j):
     """The paper's name of a weight, e.g. weight_label('beta', 3) == 'beta_5 (j=3)'."""
-    return f"{family}_{_SUBSCRIPT[family](j)} (j={j})"
+    return f"{family}_{subscript(family, j)} (j={j})"
 
 
 @dataclass(frozen=True)
