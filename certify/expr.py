@@ -16,7 +16,9 @@ must be a rational multiple of pi; the argument of sqrt must be a rational numbe
 
 - exactly, in any cyclotomic field that contains it (:func:`conductor` gives the
   order M of the smallest Q(zeta_M) this construction needs), and
-- to a complex ball, by passing :class:`BallArithmetic` as the field.
+- to a complex ball, with :func:`certify.field.evaluate_ball`.
+
+This module does not use python-flint, so the independent checker can use it.
 
 Both evaluations walk the same syntax tree.
 
@@ -33,11 +35,9 @@ Fraction(1, 4)
 import re
 from fractions import Fraction
 
-from flint import acb, arb, ctx, fmpq
+from .numtheory import lcm, sqrt_conductor
 
-from .field import lcm, sqrt_conductor
-
-__all__ = ["ExpressionError", "parse", "evaluate", "evaluate_rational", "conductor", "evaluate_ball", "BallArithmetic"]
+__all__ = ["ExpressionError", "parse", "evaluate", "evaluate_rational", "conductor"]
 
 FUNCTIONS = ("cos", "sin", "sqrt")
 VARIABLES = ("N", "j")
@@ -281,43 +281,3 @@ def evaluate(node, env, F):
     if F.is_zero(b):
         raise ExpressionError("division by zero")
     return a / b
-
-
-def evaluate_ball(node, env, prec):
-    """A complex ball containing the exact value of node, computed at prec bits."""
-    with ctx.workprec(prec):
-        return evaluate(node, env, BallArithmetic)
-
-
-class BallArithmetic:
-    """The field interface of :func:`evaluate` on Arb complex balls (see :func:`evaluate_ball`).
-
-    Every operation returns a ball containing the exact result, at the working
-    precision of the caller.  ``is_zero`` is answered only when the ball decides it
-    (exactly zero, or excluding zero); otherwise it raises, because a ball cannot
-    prove that a value is zero.
-    """
-
-    @staticmethod
-    def rational(q):
-        return acb(fmpq(q.numerator, q.denominator))
-
-    @staticmethod
-    def cos_turns(turns):
-        return acb(arb.cos_pi_fmpq(fmpq(2 * turns.numerator, turns.denominator)))
-
-    @staticmethod
-    def sin_turns(turns):
-        return acb(arb.sin_pi_fmpq(fmpq(2 * turns.numerator, turns.denominator)))
-
-    @staticmethod
-    def sqrt_rational(q):
-        return acb(fmpq(q.numerator, q.denominator)).sqrt()
-
-    @staticmethod
-    def is_zero(x):
-        if x == 0:
-            return True
-        if not x.contains(0):
-            return False
-        raise ExpressionError("cannot decide division by zero with balls")

@@ -21,19 +21,13 @@ True
 
 from fractions import Fraction
 from functools import lru_cache
-from math import gcd
 
 from flint import acb, arb, ctx, fmpq, fmpq_poly, fmpz_poly
 
-__all__ = ["CyclotomicField", "CyclotomicNumber", "field", "sqrt_conductor", "lcm"]
+from .expr import ExpressionError, evaluate
+from .numtheory import sqrt_up_to_sign
 
-
-def lcm(*values):
-    """Least common multiple of positive integers (1 for no argument)."""
-    out = 1
-    for v in values:
-        out = out * v // gcd(out, v)
-    return out
+__all__ = ["CyclotomicField", "CyclotomicNumber", "field", "BallArithmetic", "evaluate_ball"]
 
 
 def _as_fmpq(q):
@@ -41,48 +35,6 @@ def _as_fmpq(q):
         return q
     q = Fraction(q)
     return fmpq(q.numerator, q.denominator)
-
-
-def _prime_factors(n):
-    """Prime factorisation of a positive integer by trial division: {p: e}."""
-    out, p = {}, 2
-    while p * p <= n:
-        while n % p == 0:
-            out[p] = out.get(p, 0) + 1
-            n //= p
-        p += 1
-    if n > 1:
-        out[n] = out.get(n, 0) + 1
-    return out
-
-
-def _squarefree_split(q):
-    """Write a nonzero rational q as sign * s^2 * d with d a squarefree positive integer.
-
-    Returns (sign, s, d) with s a positive Fraction.
-    """
-    q = Fraction(q)
-    sign = 1 if q > 0 else -1
-    n = abs(q.numerator) * q.denominator  # |q| = n / den^2
-    s, d = 1, 1
-    for p, e in _prime_factors(n).items():
-        s *= p ** (e // 2)
-        if e % 2:
-            d *= p
-    return sign, Fraction(s, q.denominator), d
-
-
-def sqrt_conductor(q):
-    """An M such that sqrt(q) lies in Q(zeta_M), for the construction used here.
-
-    sqrt(2) needs zeta_8, sqrt(p) needs zeta_p for p = 1 mod 4 and zeta_{4p} for
-    p = 3 mod 4, and a negative radicand needs i = zeta_4.
-    """
-    sign, _, d = _squarefree_split(q)
-    parts = [4] if sign < 0 else []
-    for p in _prime_factors(d):
-        parts.append(8 if p == 2 else (p if p % 4 == 1 else 4 * p))
-    return lcm(*parts)
 
 
 class CyclotomicField:
@@ -141,31 +93,13 @@ class CyclotomicField:
     def sqrt_rational(self, q):
         """The principal square root of a rational q, exactly (needs sqrt_conductor(q) | M).
 
-        Built from Gauss sums; the sign is then fixed by a rigorous ball evaluation and the
-        square is checked exactly, so the result is proven to be the principal root.
+        Built from Gauss sums (:func:`certify.numtheory.sqrt_up_to_sign`); the sign is fixed by a
+        rigorous ball evaluation and the square is checked exactly, so the result is proven
+        to be the principal root (real part > 0, or imaginary part > 0 for q < 0).
         """
-        sign, s, d = _squarefree_split(q)
-        root = self(s)
-        for p in _prime_factors(d):
-            if p == 2:
-                r = self.root_of_unity(Fraction(1, 8))
-                factor = r + r.conj()
-            else:
-                g = self.zero
-                for k in range(1, p):
-                    if pow(k, (p - 1) // 2, p) == 1:
-                        g = g + self.root_of_unity(Fraction(k, p))
-                    else:
-                        g = g - self.root_of_unity(Fraction(k, p))
-                factor = g if p % 4 == 1 else g * self.root_of_unity(Fraction(-1, 4))
-            root = root * factor
-        if sign < 0:
-            root = root * self.root_of_unity(Fraction(1, 4))
-        # principal branch: real part > 0, or (real part = 0 and) imaginary part > 0
+        root = sqrt_up_to_sign(self, q)
         ball = root.to_acb(64)
-        if sign > 0 and not ball.real > 0:
-            root = -root
-        if sign < 0 and not ball.imag > 0:
+        if (ball.real < 0) if q > 0 else (ball.imag < 0):
             root = -root
         if root * root != self(q):
             raise ArithmeticError(f"internal error: sqrt({q}) construction failed")
@@ -347,3 +281,43 @@ class CyclotomicNumber:
         if self.is_rational():
             return str(self.to_fraction())
         return str(self.poly).replace("x", f"z{self.field.M}")
+
+
+def evaluate_ball(node, env, prec):
+    """A complex ball containing the exact value of node, computed at prec bits."""
+    with ctx.workprec(prec):
+        return evaluate(node, env, BallArithmetic)
+
+
+class BallArithmetic:
+    """The field interface of :func:`evaluate` on Arb complex balls (see :func:`evaluate_ball`).
+
+    Every operation returns a ball containing the exact result, at the working
+    precision of the caller.  ``is_zero`` is answered only when the ball decides it
+    (exactly zero, or excluding zero); otherwise it raises, because a ball cannot
+    prove that a value is zero.
+    """
+
+    @staticmethod
+    def rational(q):
+        return acb(fmpq(q.numerator, q.denominator))
+
+    @staticmethod
+    def cos_turns(turns):
+        return acb(arb.cos_pi_fmpq(fmpq(2 * turns.numerator, turns.denominator)))
+
+    @staticmethod
+    def sin_turns(turns):
+        return acb(arb.sin_pi_fmpq(fmpq(2 * turns.numerator, turns.denominator)))
+
+    @staticmethod
+    def sqrt_rational(q):
+        return acb(fmpq(q.numerator, q.denominator)).sqrt()
+
+    @staticmethod
+    def is_zero(x):
+        if x == 0:
+            return True
+        if not x.contains(0):
+            return False
+        raise ExpressionError("cannot decide division by zero with balls")

@@ -19,7 +19,8 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from .expr import ExpressionError, conductor, evaluate, evaluate_rational, parse
-from .field import field, lcm
+from .field import field
+from .numtheory import lcm
 
 __all__ = ["SchemeError", "Scheme", "Weights", "load_scheme", "scheme_path", "subscript", "weight_label", "SCHEMES_DIR", "FAMILIES"]
 

@@ -4,8 +4,8 @@ from fractions import Fraction
 
 import pytest
 
-from certify.expr import ExpressionError, conductor, evaluate, evaluate_ball, parse
-from certify.field import field
+from certify.expr import ExpressionError, conductor, evaluate, parse
+from certify.field import evaluate_ball, field
 
 
 def exact(text, **env):
