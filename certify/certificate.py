@@ -12,7 +12,6 @@ so the same input gives the same bytes.  Canonical JSON: sorted keys, separators
 fsync, rename), so an interrupted run never leaves a partial certificate.
 """
 
-import hashlib
 import json
 import os
 import tempfile
@@ -22,11 +21,11 @@ from pathlib import Path
 from . import __version__
 from .blocks import fourier_blocks
 from .conditions import reality_claim, symmetry_claim, table3
-from .encode import exact
+from .encode import content_hash, exact
 from .regularity import check_regularity
 from .spectrum import analyse_spectrum
 
-__all__ = ["SCHEMA", "build_certificate", "canonical_json", "content_hash", "write_atomic", "write_atomic_text",
+__all__ = ["SCHEMA", "build_certificate", "write_atomic", "write_atomic_text",
            "certificate_path", "read_certificate", "make_document", "CertificateError"]
 
 SCHEMA = "certify-certificate/1"
@@ -34,14 +33,6 @@ SCHEMA = "certify-certificate/1"
 
 class CertificateError(ValueError):
     """An unreadable or inconsistent certificate file (one-line message)."""
-
-
-def canonical_json(obj):
-    return json.dumps(obj, sort_keys=True, separators=(",", ":"), ensure_ascii=True)
-
-
-def content_hash(content):
-    return hashlib.sha256(canonical_json(content).encode()).hexdigest()
 
 
 def _encode_value(v):

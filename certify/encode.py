@@ -16,10 +16,22 @@ The decoders return Fractions, so a reader can replay a claim in exact arithmeti
 True
 """
 
+import hashlib
+import json
 from fractions import Fraction
 
-__all__ = ["rational", "exact", "ball", "cball", "decode_rational", "decode_exact_coeffs",
+__all__ = ["canonical_json", "content_hash", "rational", "exact", "ball", "cball", "decode_rational", "decode_exact_coeffs",
            "decode_ball", "decode_cball"]
+
+
+def canonical_json(obj):
+    """Canonical JSON: sorted keys, no whitespace, ASCII (the form that is hashed)."""
+    return json.dumps(obj, sort_keys=True, separators=(",", ":"), ensure_ascii=True)
+
+
+def content_hash(obj):
+    """SHA-256 (hex) of the canonical JSON of obj."""
+    return hashlib.sha256(canonical_json(obj).encode()).hexdigest()
 
 
 def rational(q):

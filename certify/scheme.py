@@ -12,12 +12,11 @@ out-of-range overrides, division by zero).  Every error is a :class:`SchemeError
 whose one-line message names the file and the weight.
 """
 
-import hashlib
-import json
 import tomllib
 from dataclasses import dataclass
 from pathlib import Path
 
+from .encode import content_hash
 from .expr import ExpressionError, conductor, evaluate, evaluate_rational, parse
 from .field import field
 from .numtheory import lcm
@@ -144,12 +143,9 @@ class Scheme:
             raise self.error(f"{label}: {exc}") from None
 
     # -- use -------------------------------------------------------------------------------
-    def canonical(self):
-        """The definition in canonical form: the parsed TOML data as sorted, compact JSON."""
-        return json.dumps(self.data, sort_keys=True, separators=(",", ":"), ensure_ascii=True)
-
     def sha256(self):
-        return hashlib.sha256(self.canonical().encode()).hexdigest()
+        """SHA-256 of the definition in canonical form (the parsed TOML data as canonical JSON)."""
+        return content_hash(self.data)
 
     def defines(self, N):
         """True if the file gives weights for valence N."""

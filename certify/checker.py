@@ -1,0 +1,251 @@
+"""The independent checker: ``certify verify PATH...`` replays certificates without searching.
+
+What it does, per certificate file:
+
+1. envelope: valid JSON, known schema, ``content_sha256`` equal to the SHA-256 of the
+   canonical content, file name ``NXXX.json`` equal to the content's N;
+2. scheme: the scheme file (looked up by name in ``schemes/``) has the recorded SHA-256
+   and definition, and re-derives exactly the recorded weights;
+3. every claim is replayed, each by its own rule (see :data:`REPLAY`):
+   exact claims in exact arithmetic (Q(zeta_M), :mod:`certify.field`), every
+   inequality in an interval arithmetic that does not use python-flint (mpmath's
+   ``iv`` and exact rationals, :mod:`certify.intervals`); quadtrees of Condition 5.a are
+   followed as recorded, never searched;
+4. the summary is recomputed from the replayed claims and compared.
+
+It trusts: the model (:mod:`certify.topology`, :mod:`certify.blocks`, the weight parser),
+the exact field, mpmath's interval arithmetic, and the theorems cited in the README.
+It does not trust: any number, multiplicity, ball or tree written in the certificate.
+"""
+
+import json
+import sys
+from fractions import Fraction
+from pathlib import Path
+
+from .encode import content_hash, decode_exact_coeffs, exact
+from .intervals import real_interval
+from .scheme import SCHEMES_DIR, SchemeError, load_scheme
+
+__all__ = ["verify_file", "verify_paths", "CheckFailure"]
+
+SCHEMA = "certify-certificate/1"
+
+
+class CheckFailure(Exception):
+    """A claim that does not replay; the message names the claim."""
+
+
+def decode_element(obj, F):
+    """An encoded exact number as an element of F (its M must divide F's M)."""
+    M, coeffs = decode_exact_coeffs(obj)
+    if M == 1:
+        return F(coeffs[0])
+    if F.M % M:
+        raise CheckFailure(f"an exact value lives in Q(zeta_{M}), not in Q(zeta_{F.M})")
+    step = F.M // M
+    total = F.zero
+    for k, c in enumerate(coeffs):
+        if c:
+            total = total + F(c) * F.zeta(step * k)
+    return total
+
+
+class Replay:
+    """State shared by the claim replays of one certificate (computed once, lazily)."""
+
+    def __init__(self, content, weights):
+        self.content = content
+        self.weights = weights
+        self.F = weights.field
+        self.N = weights.N
+        self._blocks = {}
+
+    def block(self, nu):
+        from .blocks import fourier_block
+        if nu not in self._blocks:
+            self._blocks[nu] = fourier_block(self.weights, nu)
+        return self._blocks[nu]
+
+    def fourier(self, family, nu):
+        """A_nu, B_nu, C_nu straight from (3.2)."""
+        F, N = self.F, self.N
+        return sum((w * F.zeta(F.M // N * (j - 1) * nu)
+                    for j, w in enumerate(self.weights.values[family], start=1)), F.zero)
+
+    def value(self, claim, label):
+        if label not in claim.get("values", {}):
+            raise CheckFailure(f"claim {claim['name']}: value {label} is missing")
+        return decode_element(claim["values"][label], self.F)
+
+
+def _expect(condition, message):
+    if not condition:
+        raise CheckFailure(message)
+
+
+# ------------------------------------------------------------------------ Table 3 (exact + intervals)
+
+
+def _replay_equalities(r, claim, targets):
+    """Each recorded value must equal its definition (3.2) exactly; result = all equal targets."""
+    ok = True
+    for label, (family, nu, target) in targets.items():
+        recomputed = (r.fourier("beta", 0) + r.fourier("gamma", 0)) if family == "B+C" else r.fourier(family, nu)
+        _expect(r.value(claim, label) == recomputed, f"claim {claim['name']}: recorded {label} is wrong")
+        ok = ok and recomputed == target
+    return ok
+
+
+def replay_condition(r, claim):
+    number = claim["name"].split(".")[0]
+    N = r.N
+    half, five8 = Fraction(1, 2), Fraction(5, 8)
+    if number == "1":
+        return _replay_equalities(r, claim, {"A_0": ("alpha", 0, half), "B_0+C_0": ("B+C", 0, Fraction(13, 16))})
+    if number == "2":
+        return _replay_equalities(r, claim, {"A_1": ("alpha", 1, five8), f"A_{N - 1}": ("alpha", N - 1, five8)})
+    if number == "3":
+        nus = [0] if N == 3 else [0] + list(range(2, N - 1))
+        return _replay_equalities(r, claim, {f"A_{nu}": ("alpha", nu, half) for nu in nus})
+    return replay_condition4(r, claim)
+
+
+def replay_condition4(r, claim):
+    """Condition 4: sigma_nu (1 + cos) = 25/64 - C_nu exactly; sigma_nu >= 29/2^10 by intervals."""
+    F, N = r.F, r.N
+    ok = True
+    for nu in range(N):
+        C = r.fourier("gamma", nu)
+        _expect(r.value(claim, f"C_{nu}") == C, f"claim {claim['name']}: recorded C_{nu} is wrong")
+        if C != C.conj():
+            ok = False
+            continue
+        one_plus_cos = 1 + F.cos_turns(Fraction(nu, N))
+        if one_plus_cos == F.zero:
+            ok = ok and C == Fraction(25, 64)
+            continue
+        s = r.value(claim, f"sigma_{nu}")
+        _expect(s * one_plus_cos == Fraction(25, 64) - C, f"claim {claim['name']}: recorded sigma_{nu} is wrong")
+        diff = s - Fraction(29, 2 ** 10)
+        if diff == F.zero:
+            continue
+        lo, hi = real_interval(diff)
+        _expect(lo > 0 or hi < 0, f"claim {claim['name']}: sign of sigma_{nu} - 29/2^10 undecided by intervals")
+        ok = ok and lo > 0
+    return ok
+
+
+def replay_symmetry(r, claim):
+    """Mirror pairs of NOTES section 1, exactly."""
+    N, ok = r.N, True
+    for family, shift in (("alpha", 2), ("beta", 3), ("gamma", 2)):
+        vals = r.weights.values[family]
+        for j in range(1, N + 1):
+            jm = (shift - j - 1) % N + 1
+            ok = ok and vals[j - 1] == vals[jm - 1]
+    return ok
+
+
+def replay_real(r, claim):
+    return all(w == w.conj() for fam in ("alpha", "beta", "gamma") for w in r.weights.values[fam])
+
+
+REPLAY = {
+    "1": replay_condition, "2": replay_condition, "3": replay_condition, "4": replay_condition,
+    "symmetry": replay_symmetry, "real_weights": replay_real,
+}
+
+
+def _replay_rule(name):
+    return REPLAY.get(name.split(".")[0]) if "." in name else REPLAY.get(name)
+
+
+# ------------------------------------------------------------------------ certificate level
+
+
+def _load(path):
+    try:
+        doc = json.loads(Path(path).read_text())
+    except OSError as exc:
+        raise CheckFailure(f"cannot read ({exc.strerror or exc})") from None
+    except (json.JSONDecodeError, UnicodeDecodeError) as exc:
+        raise CheckFailure(f"not a JSON file (truncated or corrupted): {exc}") from None
+    if not isinstance(doc, dict) or not isinstance(doc.get("certificate"), dict):
+        raise CheckFailure("not a certify certificate (no 'certificate' object)")
+    content = doc["certificate"]
+    _expect(content.get("schema") == SCHEMA, f"unknown schema {content.get('schema')!r}")
+    _expect(doc.get("content_sha256") == content_hash(content),
+            "content_sha256 does not match the content (the file was edited or corrupted)")
+    return content
+
+
+def verify_file(path, schemes_dir=None, log=None):
+    """Replay one certificate; returns its summary, raises CheckFailure naming what fails."""
+    content = _load(path)
+    N = content.get("N")
+    _expect(Path(path).name == f"N{N:03d}.json" if isinstance(N, int) else False,
+            f"file name {Path(path).name} does not match the certificate's valence N={N}")
+    name = content["scheme"]["name"]
+    folder = Path(schemes_dir) if schemes_dir else SCHEMES_DIR
+    try:
+        scheme = load_scheme(folder / f"{name}.toml")
+    except SchemeError as exc:
+        raise CheckFailure(f"scheme: {exc}") from None
+    _expect(scheme.sha256() == content["scheme"]["sha256"] and scheme.data == content["scheme"]["definition"],
+            f"scheme {name}: the scheme file differs from the one certified (edited after certification?)")
+    weights = scheme.weights(N)
+    for family in ("alpha", "beta", "gamma"):
+        recorded = content["weights"][family]
+        _expect(len(recorded) == N and all(exact(w) == x for w, x in zip(weights.values[family], recorded)),
+                f"weights: recorded {family} differ from the scheme's exact weights")
+    r = Replay(content, weights)
+    results = {}
+    for claim in content["claims"]:
+        rule = _replay_rule(claim["name"])
+        _expect(rule is not None, f"claim {claim['name']}: no replay rule for this claim")
+        result = rule(r, claim)
+        _expect(result == claim["result"],
+                f"claim {claim['name']}: recorded result {claim['result']!r}, replay gives {result!r}")
+        results[claim["name"]] = result
+        if log:
+            log(f"  ok {claim['name']}: {claim['checks']} -> {result}")
+    _check_summary(content, results)
+    return content["summary"]
+
+
+def _check_summary(content, results):
+    s = content["summary"]
+    N = content["N"]
+    for number in (1, 2, 3, 4):
+        key = f"{number}.{'b' if N == 3 else 'a'}"
+        _expect(key in results, f"claim {key} is missing")
+        _expect(s["conditions"].get(key) == (results[key] is True), f"summary: condition {key} disagrees with its claim")
+    _expect(s["symmetry"] == (results.get("symmetry") is True), "summary: symmetry disagrees with its claim")
+
+
+def verify_paths(paths, verbose=False, schemes_dir=None, out=sys.stdout):
+    """Verify files and folders (recursively, NXXX.json); prints one line per file; exit code."""
+    files = []
+    for p in map(Path, paths):
+        files += sorted(p.rglob("N*.json")) if p.is_dir() else [p]
+    if not files:
+        print("certify verify: no certificate files found", file=sys.stderr)
+        return 2
+    bad = 0
+    for f in files:
+        lines = []
+        try:
+            summary = verify_file(f, schemes_dir, lines.append if verbose else None)
+            status = "certified" if summary["certified"] else "replayed, NOT certified: " + summary["reason"]
+            print(f"OK   {f}: {status}", file=out)
+        except CheckFailure as exc:
+            bad += 1
+            print(f"FAIL {f}: {exc}", file=out)
+        except (KeyError, TypeError, ValueError, IndexError) as exc:
+            bad += 1
+            print(f"FAIL {f}: malformed certificate ({type(exc).__name__}: {exc})", file=out)
+        for line in lines:
+            print(line, file=out)
+    print(f"{len(files) - bad} of {len(files)} certificates verified", file=out)
+    return 0 if bad == 0 else 1

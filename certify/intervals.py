@@ -1,0 +1,144 @@
+"""Interval arithmetic independent of python-flint, for the checker.
+
+Endpoints are exact Fractions; + - * on them are exact, so the only enclosure
+error comes from cos and sin of 2 pi k / M, which mpmath's interval context ``iv``
+encloses rigorously and which are then converted to exact Fractions.
+
+:class:`Box` is a rectangular complex interval [a, b] + i [c, d].
+
+>>> from certify.field import field
+>>> lo, hi = real_interval(field(12).sqrt_rational(3))
+>>> lo * lo < 3 < hi * hi and 0 < hi - lo < Fraction(1, 10**15)
+True
+"""
+
+from contextlib import contextmanager
+from fractions import Fraction
+from math import isqrt
+
+from mpmath import iv
+
+__all__ = ["Box", "zeta_box", "enclose", "real_interval", "sqrt_upper", "PRECISIONS"]
+
+PRECISIONS = (64, 128, 256, 512, 1024, 2048)
+
+
+@contextmanager
+def _iv_precision(prec):
+    """mpmath's iv context has no workprec; set its precision for one block and restore it."""
+    old = iv.prec
+    iv.prec = prec
+    try:
+        yield
+    finally:
+        iv.prec = old
+
+
+def _fraction(raw):
+    """An mpmath raw binary number (sign, mantissa, exponent, bitcount) as an exact Fraction."""
+    sign, man, exp, bc = raw
+    if man == 0 and (exp, bc) != (0, 0):
+        raise ArithmeticError("interval endpoint is infinite or NaN")
+    return (-1) ** sign * Fraction(man) * Fraction(2) ** exp
+
+
+def _iv_bounds(value):
+    """Exact endpoints of an mpmath interval (read from its raw endpoints: no rounding)."""
+    lo, hi = value._mpi_
+    return _fraction(lo), _fraction(hi)
+
+
+class Box:
+    """Rectangular complex interval with exact Fraction endpoints."""
+
+    __slots__ = ("re", "im")
+
+    def __init__(self, re, im=(Fraction(0), Fraction(0))):
+        self.re, self.im = re, im
+
+    @staticmethod
+    def point(re, im=Fraction(0)):
+        return Box((Fraction(re), Fraction(re)), (Fraction(im), Fraction(im)))
+
+    def __add__(self, o):
+        return Box((self.re[0] + o.re[0], self.re[1] + o.re[1]), (self.im[0] + o.im[0], self.im[1] + o.im[1]))
+
+    def __sub__(self, o):
+        return Box((self.re[0] - o.re[1], self.re[1] - o.re[0]), (self.im[0] - o.im[1], self.im[1] - o.im[0]))
+
+    def __mul__(self, o):
+        def mul(x, y):
+            p = [x[0] * y[0], x[0] * y[1], x[1] * y[0], x[1] * y[1]]
+            return min(p), max(p)
+        rr, ii, ri, ir = mul(self.re, o.re), mul(self.im, o.im), mul(self.re, o.im), mul(self.im, o.re)
+        return Box((rr[0] - ii[1], rr[1] - ii[0]), (ri[0] + ir[0], ri[1] + ir[1]))
+
+    def scale(self, q):
+        q = Fraction(q)
+        re = sorted((self.re[0] * q, self.re[1] * q))
+        im = sorted((self.im[0] * q, self.im[1] * q))
+        return Box(tuple(re), tuple(im))
+
+    def abs_upper(self):
+        """An upper bound of |z| over the box (exact rational, rounded up)."""
+        x = max(abs(self.re[0]), abs(self.re[1]))
+        y = max(abs(self.im[0]), abs(self.im[1]))
+        return sqrt_upper(x * x + y * y)
+
+    def abs_lower(self):
+        """A lower bound of |z| over the box (0 if the box meets an axis crossing)."""
+        def dist(lo, hi):
+            return Fraction(0) if lo <= 0 <= hi else min(abs(lo), abs(hi))
+        x, y = dist(*self.re), dist(*self.im)
+        return sqrt_lower(x * x + y * y)
+
+
+def sqrt_upper(q, bits=64):
+    """A rational upper bound of sqrt(q) for a rational q >= 0, within about 2^-bits relative."""
+    q = Fraction(q)
+    if q == 0:
+        return q
+    scale = 4 ** bits
+    n = q.numerator * scale
+    d = q.denominator
+    r = isqrt(n // d) + 1  # r^2 > n/d
+    return Fraction(r, 2 ** bits)
+
+
+def sqrt_lower(q, bits=64):
+    """A rational lower bound of sqrt(q) for a rational q >= 0."""
+    q = Fraction(q)
+    if q == 0:
+        return q
+    r = isqrt(q.numerator * 4 ** bits // q.denominator)  # r^2 <= q 4^bits
+    return Fraction(r, 2 ** bits)
+
+
+def zeta_box(k, M, prec):
+    """A Box containing exp(2 pi i k / M), from mpmath interval cos and sin at prec bits."""
+    with _iv_precision(prec):
+        angle = 2 * iv.pi * k / M
+        return Box(_iv_bounds(iv.cos(angle)), _iv_bounds(iv.sin(angle)))
+
+
+def enclose(x, prec=128):
+    """A Box containing the exact complex value of a cyclotomic number x."""
+    M = x.field.M
+    total = Box.point(0)
+    for k, c in enumerate(x.coefficients()):
+        if c:
+            total = total + (Box.point(1) if k == 0 else zeta_box(k, M, prec)).scale(c)
+    return total
+
+
+def real_interval(x):
+    """(lo, hi) enclosing the real number x; precision raised until the interval excludes 0.
+
+    Returns the last interval if the cap is reached (the caller decides what that means).
+    """
+    for prec in PRECISIONS:
+        box = enclose(x, prec)
+        lo, hi = box.re
+        if lo > 0 or hi < 0:
+            break
+    return lo, hi
