@@ -1,0 +1,1403 @@
+"""Rigorous spectra of the Fourier blocks S-hat_nu and the spectral conditions of Sections 5.1-5.2.
+
+What is proven, and how (no floating-point number decides anything here):
+
+1. **Block structure.**  The dependency graph of a block (edge i -> j iff the entry (i, j)
+   is exactly nonzero, decided by :meth:`CyclotomicNumber.is_zero`) is split into strongly
+   connected components ("pieces", Tarjan).  Listed dependencies first, they make the block
+   block-lower-triangular (checked entry by entry), so the characteristic polynomial of the
+   block is the product of the pieces' characteristic polynomials (Section 4 does this for
+   the 7x7 block (3.1) with K1 and K3, eq. (4.3)).
+2. **Exact characteristic polynomials** of the pieces (Faddeev-LeVerrier over Q(zeta_M)).
+3. **Exact roots and multiplicities.**  Candidate roots (0, +-1, +-1/2, ..., +-1/64 and the
+   diagonal entries of single-point pieces) are tested by exact evaluation and deflated with
+   their exact multiplicity.  The remainders are split into squarefree factors and made
+   pairwise coprime across pieces, so a root of a factor of multiplicity k has algebraic
+   multiplicity exactly k in the block; a linear factor gives an exact root.  Squarefreeness
+   and coprimality are proven either by an exact modular certificate (the ring homomorphism
+   zeta_M -> w into F_p, p = 1 mod M a proven prime, w of order M: if gcd(phi f, phi f') = 1 in
+   F_p[x] then res(f, f') != 0, see :func:`modular_coprime`) or, when that test fails, by
+   Yun's algorithm and Euclid's gcd over Q(zeta_M) (field inversions there are costly for
+   large M, hence the modular test first).
+4. **Enclosures of the other roots (Smith's theorem).**  For a monic squarefree factor f of
+   degree d and distinct centres z_1..z_d, every root of f lies in the union of the discs
+   D(z_i, d |f(z_i)| / prod_{j != i} |z_i - z_j|), and a connected component made of k discs
+   holds exactly k roots.  The centres are exact dyadic numbers, the radii are rigorous Arb
+   upper bounds rounded up to dyadic numbers, and the discs are checked to be pairwise
+   disjoint in exact rational arithmetic: each disc holds exactly one root.  Precision is
+   raised from 64 bits (doubling) up to ``max_prec``; at the cap the answer is
+   "inconclusive", never an exception.
+5. **Conjugate blocks.**  When every weight is real (:func:`certify.conditions.reality_claim`,
+   exact), S-hat_{N-nu} = conj(S-hat_nu) entrywise, so the spectrum of block N-nu is the
+   conjugate of that of block nu, with the same multiplicities and Jordan structure; such
+   blocks are recorded as ``derived`` (with the reason) instead of being recomputed.
+6. **Jordan structure** of an exact eigenvalue mu (1/4, and 1/2 in blocks 1, N-1): exact
+   nullities of (S-hat_nu - mu I)^k.  With the pieces in dependency order, let E be the set
+   of pieces that lie on a dependency path between pieces having mu as an eigenvalue (both
+   ends included).  The generalized eigenspace of mu is isomorphic to that of the principal
+   submatrix on E (the pieces outside E form triangular blocks on which mu is not an
+   eigenvalue), so the nullities are ranks of small dense matrices over Q(zeta_M).
+7. **Spectral conditions** over S^[N] = union of the blocks less one zero (the centre
+   entry, (3.3)) per block nu != 0, i.e. 42N+1 eigenvalues: see :func:`analyse_spectrum`.
+
+Modulus comparisons with a rational t are exact: a disc D(c, r) lies inside |z| < t iff
+r < t and |c|^2 < (t - r)^2, and outside |z| < t iff |c|^2 >= (t + r)^2 (dyadic c, r).
+
+>>> from certify.scheme import load_scheme
+>>> from certify.blocks import fourier_blocks
+>>> w = load_scheme("novara-romani").weights(5)
+>>> res = analyse_spectrum(w, fourier_blocks(w))
+>>> res.summary["bounded_curvature_spectrum"], res.summary["eta_multiplicity"]
+(True, 6)
+"""
+
+from dataclasses import dataclass, field as dc_field
+from fractions import Fraction
+from functools import lru_cache
+from math import ceil
+
+from flint import acb, acb_poly, arb, ctx, fmpq, fmpz, nmod_poly
+
+from .conditions import Claim, condition_name, reality_claim, table3
+from .encode import ball, cball, exact
+from .topology import POINTS
+
+__all__ = ["analyse_spectrum", "block_spectrum", "SpectrumResult", "BlockSpectrum", "ExactRoot",
+           "BallFactor", "CANDIDATES", "poly_mul", "poly_divmod", "poly_gcd", "poly_deriv",
+           "poly_eval", "charpoly", "squarefree_decomposition", "smith_discs", "nullities",
+           "decimal_up"]
+
+START_PREC = 64
+CANDIDATES = tuple(Fraction(s, 2 ** k) for k in range(7) for s in (1, -1)) + (Fraction(0),)
+_POINT_OF = ["centre"] + [f"({x},{y})" for x, y in POINTS]
+_NAMED = {frozenset([0]): "centre",
+          frozenset([1, 3]): "K1",                     # (1,0), (2,0)
+          frozenset([2, 4, 5, 6]): "K3"}               # (1,1), (2,1), (2,2), (1,2)
+HALF, QUARTER, ONE = Fraction(1, 2), Fraction(1, 4), Fraction(1)
+
+
+# ------------------------------------------------------------------------------------------
+# Polynomials over Q(zeta_M): lists of CyclotomicNumber, lowest degree first, [] is zero.
+# ------------------------------------------------------------------------------------------
+def _trim(p):
+    p = list(p)
+    while p and p[-1].is_zero():
+        p.pop()
+    return p
+
+
+def poly_deg(p):
+    return len(p) - 1
+
+
+def poly_add(a, b):
+    if len(a) < len(b):
+        a, b = b, a
+    return _trim([x + y for x, y in zip(a, b)] + list(a[len(b):]))
+
+
+def poly_sub(a, b):
+    return poly_add(a, [-y for y in b])
+
+
+def poly_mul(a, b):
+    if not a or not b:
+        return []
+    F = a[0].field
+    out = [F.zero] * (len(a) + len(b) - 1)
+    for i, x in enumerate(a):
+        if x.is_zero():
+            continue
+        for j, y in enumerate(b):
+            if not y.is_zero():
+                out[i + j] = out[i + j] + x * y
+    return _trim(out)
+
+
+def poly_monic(p):
+    p = _trim(p)
+    if not p:
+        return p
+    inv = p[-1].inverse()
+    return [x * inv for x in p[:-1]] + [p[0].field.one]
+
+
+def poly_divmod(a, b):
+    """Exact division with remainder: a = q b + r, deg r < deg b (b nonzero)."""
+    a, b = _trim(a), _trim(b)
+    if not b:
+        raise ZeroDivisionError("polynomial division by zero")
+    F = b[0].field
+    inv = b[-1].inverse()
+    r = list(a)
+    q = [F.zero] * max(len(a) - len(b) + 1, 0)
+    while len(r) >= len(b) and r:
+        shift = len(r) - len(b)
+        c = r[-1] * inv
+        q[shift] = c
+        for i, y in enumerate(b):
+            r[shift + i] = r[shift + i] - c * y
+        r = _trim(r[:-1]) if r[-1].is_zero() else _trim(r)
+    return _trim(q), r
+
+
+def poly_div_exact(a, b):
+    q, r = poly_divmod(a, b)
+    if r:
+        raise ArithmeticError("internal error: inexact polynomial division")
+    return q
+
+
+def poly_gcd(a, b):
+    """Monic gcd (Euclid; every remainder is made monic); gcd(0, 0) = 0."""
+    a, b = poly_monic(a), poly_monic(b)
+    while b:
+        a, b = b, poly_monic(poly_divmod(a, b)[1])
+    return a
+
+
+def poly_deriv(p):
+    return _trim([c * k for k, c in enumerate(p)][1:])
+
+
+def poly_eval(p, x):
+    """p(x) by Horner, exactly (x a field element or a rational)."""
+    if not p:
+        return 0
+    acc = p[-1]
+    for c in reversed(p[:-1]):
+        acc = acc * x + c
+    return acc
+
+
+def poly_conj(p):
+    return [c.conj() for c in p]
+
+
+def _linear(F, root):
+    return [-F(root) if not hasattr(root, "field") else -root, F.one]
+
+
+def charpoly(matrix, F):
+    """det(x I - A) of a square matrix of field elements (Faddeev-LeVerrier), lowest degree first."""
+    n = len(matrix)
+    if n == 1:
+        return [-matrix[0][0], F.one]
+    coeffs = [F.zero] * (n + 1)
+    coeffs[n] = F.one
+    Mk = [[F.zero] * n for _ in range(n)]  # M_0 = 0
+    for k in range(1, n + 1):
+        # M_k = A M_{k-1} + c_{n-k+1} I ; c_{n-k} = -tr(A M_k) / k
+        AM = [[sum((matrix[i][t] * Mk[t][j] for t in range(n) if not matrix[i][t].is_zero()), F.zero)
+               for j in range(n)] for i in range(n)]
+        Mk = [[AM[i][j] + (coeffs[n - k + 1] if i == j else F.zero) for j in range(n)] for i in range(n)]
+        tr = F.zero
+        for i in range(n):
+            for t in range(n):
+                if not matrix[i][t].is_zero():
+                    tr = tr + matrix[i][t] * Mk[t][i]
+        coeffs[n - k] = -tr * Fraction(1, k)
+    return coeffs
+
+
+def squarefree_decomposition(f):
+    """Yun's algorithm over Q(zeta_M): [(g, k)] with f = lc(f) prod g^k, g monic squarefree, pairwise coprime."""
+    f = poly_monic(f)
+    if poly_deg(f) < 1:
+        return []
+    out = []
+    df = poly_deriv(f)
+    a = poly_gcd(f, df)
+    b = poly_div_exact(f, a)
+    c = poly_div_exact(df, a)
+    d = poly_sub(c, poly_deriv(b))
+    k = 1
+    while poly_deg(b) > 0:
+        a = poly_gcd(b, d) if d else b
+        b_next = poly_div_exact(b, a)
+        c = poly_div_exact(d, a) if d else []
+        if poly_deg(a) > 0:
+            out.append((a, k))
+        b = b_next
+        d = poly_sub(c, poly_deriv(b))
+        k += 1
+    check = [f[0].field.one]
+    for g, m in out:
+        for _ in range(m):
+            check = poly_mul(check, g)
+    if check != f:
+        raise ArithmeticError("internal error: squarefree decomposition does not multiply back")
+    return out
+
+
+# ------------------------------------------------------------------------------------------
+# Modular certificates of squarefreeness and coprimality
+# ------------------------------------------------------------------------------------------
+def _miller_rabin_64(n):
+    """Deterministic Miller-Rabin, a proof of primality for n < 3.3 * 10^24 (bases 2..37)."""
+    if n < 2:
+        return False
+    bases = (2, 3, 5, 7, 11, 13, 17, 19, 23, 29, 31, 37)
+    for q in bases:
+        if n % q == 0:
+            return n == q
+    d, s = n - 1, 0
+    while d % 2 == 0:
+        d, s = d // 2, s + 1
+    for a in bases:
+        x = pow(a, d, n)
+        if x in (1, n - 1):
+            continue
+        for _ in range(s - 1):
+            x = x * x % n
+            if x == n - 1:
+                break
+        else:
+            return False
+    return True
+
+
+@lru_cache(maxsize=None)
+def modular_image(M):
+    """(p, w): a prime p = 1 mod M (p > 2^62, proven prime by flint and by a deterministic Miller-Rabin) and a
+    primitive M-th root of unity w mod p (w^M = 1, w^(M/q) != 1 for every prime q | M).
+
+    zeta_M -> w extends to a ring homomorphism phi from the elements of Q(zeta_M) whose
+    coefficients have denominators prime to p onto F_p (Phi_M(w) = 0 mod p)."""
+    k = (2 ** 62) // M + 1
+    while not (fmpz(k * M + 1).is_prime() and _miller_rabin_64(k * M + 1)):
+        k += 1
+    p = k * M + 1
+    primes = [q for q in range(2, M + 1) if M % q == 0 and all(q % r for r in range(2, q))]
+    a = 2
+    while True:
+        w = pow(a, (p - 1) // M, p)
+        if all(pow(w, M // q, p) != 1 for q in primes):
+            return p, w
+        a += 1
+
+
+def _reduce_poly(poly):
+    """phi(poly) as an nmod_poly, or None if a denominator is divisible by p."""
+    F = poly[0].field
+    p, w = modular_image(F.M)
+    out = []
+    for c in poly:
+        total = 0
+        for k, q in enumerate(c.coefficients()):
+            if q:
+                if q.denominator % p == 0:
+                    return None
+                total += q.numerator * pow(q.denominator, -1, p) * pow(w, k, p)
+        out.append(total % p)
+    return nmod_poly(out, p)
+
+
+def modular_coprime(f, g):
+    """Exact sufficient test that monic f, g have no common root: gcd(phi f, phi g) = 1 in F_p[x].
+
+    Proof: res(f, g) is an integer polynomial in the coefficients, so phi(res(f, g)) =
+    res(phi f, phi g) (monic, degrees kept) is nonzero, hence res(f, g) != 0."""
+    a, b = _reduce_poly(f), _reduce_poly(g)
+    if a is None or b is None or a.degree() != poly_deg(f) or b.degree() != poly_deg(g):
+        return False
+    return a.gcd(b) == 1
+
+
+def modular_squarefree(f):
+    """Exact sufficient test that monic f is squarefree: gcd(phi f, phi f') = 1 in F_p[x] (p > deg f)."""
+    a = _reduce_poly(f)
+    if a is None or a.degree() != poly_deg(f):
+        return False
+    return a.gcd(a.derivative()) == 1
+
+
+# ------------------------------------------------------------------------------------------
+# Exact helpers
+# ------------------------------------------------------------------------------------------
+def _arb_to_fraction(x):
+    m, e = x.mid().man_exp()
+    m, e = int(m), int(e)
+    return Fraction(m) * Fraction(2) ** e if e >= 0 else Fraction(m, 2 ** (-e))
+
+
+def _round_up_dyadic(q, bits=40):
+    """A dyadic number >= q (q >= 0 a Fraction) with at most `bits` significant bits."""
+    if q <= 0:
+        return Fraction(0)
+    e = q.numerator.bit_length() - q.denominator.bit_length() - bits
+    scaled = q / Fraction(2) ** e
+    return Fraction(ceil(scaled)) * Fraction(2) ** e
+
+
+def decimal_up(q, digits=12):
+    """A decimal string with `digits` significant digits whose value is >= q (q a Fraction >= 0)."""
+    q = Fraction(q)
+    if q <= 0:
+        return "0"
+    e = len(str(q.numerator // q.denominator)) - 1 if q >= 1 else -len(str(q.denominator // q.numerator))
+    k = digits - 1 - e
+    while True:
+        n = ceil(q * Fraction(10) ** k)
+        if len(str(n)) <= digits + 1:
+            break
+        k -= 1
+    if k <= 0:
+        return str(n * 10 ** (-k))
+    s = str(n).rjust(k + 1, "0")
+    out = s[:-k] + "." + s[-k:]
+    return out.rstrip("0").rstrip(".") if "." in out else out
+
+
+def _exact_str(v):
+    if v.is_rational():
+        return str(v.to_fraction())
+    return str(v)
+
+
+def _abs_sq(v):
+    return v * v.conj()
+
+
+def _mod_lt_exact(v, t):
+    """|v| < t for an exact field element v and a rational t > 0: exact (proven sign)."""
+    if v.is_rational():
+        return abs(v.to_fraction()) < t
+    return (_abs_sq(v) - Fraction(t) ** 2).sign() < 0
+
+
+def _disc_mod_lt(c, r, t):
+    """Decide |z| < t for the (unknown) point z of the closed disc D(c, r): True, False or None."""
+    cc = c[0] * c[0] + c[1] * c[1]
+    if r < t and cc < (t - r) ** 2:
+        return True
+    if cc >= (t + r) ** 2:
+        return False
+    return None
+
+
+# ------------------------------------------------------------------------------------------
+# Root discs (Smith's theorem)
+# ------------------------------------------------------------------------------------------
+def _fmpq(q):
+    return fmpq(q.numerator, q.denominator)
+
+
+def _acb_exact(c):
+    """acb of an exact dyadic point (re, im) given as Fractions."""
+    return acb(arb(fmpq(c[0].numerator, c[0].denominator)), arb(fmpq(c[1].numerator, c[1].denominator)))
+
+
+def _durand_kerner(mids, prec, iterations=200):
+    d = len(mids) - 1
+    with ctx.workprec(prec):
+        p = acb_poly(mids)
+        z = [acb(0.4, 0.9) ** k for k in range(d)]
+        for _ in range(iterations):
+            new = []
+            for i in range(d):
+                den = acb(1)
+                for j in range(d):
+                    if j != i:
+                        den *= z[i] - z[j]
+                new.append(acb((z[i] - p(z[i]) / den).mid()))
+            z = new
+        return z
+
+
+def smith_discs(coeffs, prec, real_coefficients=False):
+    """Root discs of a monic polynomial with exact coefficients, at `prec` bits.
+
+    Smith's theorem counts roots with multiplicity, so pairwise disjoint discs also prove
+    that the polynomial is squarefree.
+
+    Returns (centres, radii, disjoint): centres as (re, im) pairs of dyadic Fractions, radii
+    dyadic Fractions that are rigorous upper bounds of Smith's radii
+    d |f(z_i)| / prod_{j != i} |z_i - z_j| (Arb, with balls containing the exact coefficients),
+    and whether the discs are pairwise disjoint (exact test).  Only the choice of centres is
+    heuristic (acb_poly.roots, else Durand-Kerner); the bounds hold for any centres.
+    If ``real_coefficients``, centres with tiny imaginary part are put on the real axis, so
+    that a disjoint disc with a real centre is proven to hold a real root.
+    """
+    d = len(coeffs) - 1
+    with ctx.workprec(prec):
+        balls = [c.to_acb(prec) for c in coeffs]
+        mids = [acb(b.mid()) for b in balls]
+        try:
+            approx = acb_poly(mids).roots(tol=arb(2) ** (8 - prec))
+        except ValueError:
+            approx = _durand_kerner(mids, prec)
+        centres = []
+        for z in approx:
+            re, im = _arb_to_fraction(z.real), _arb_to_fraction(z.imag)
+            if real_coefficients and abs(im) < Fraction(1, 2 ** (prec // 2)):
+                im = Fraction(0)
+            centres.append((re, im))
+        if len(set(centres)) < d:
+            return centres, [None] * d, False
+        radii = []
+        points = [_acb_exact(c) for c in centres]
+        for i, z in enumerate(points):
+            val = balls[-1]
+            for b in reversed(balls[:-1]):
+                val = val * z + b
+            den = acb(1)
+            for j, w in enumerate(points):
+                if j != i:
+                    den *= z - w
+            low = den.abs_lower()
+            if not low > 0:
+                return centres, [None] * d, False
+            bound = (val.abs_upper() * d / low).upper()
+            radii.append(_round_up_dyadic(_arb_to_fraction(bound)))
+    disjoint = True
+    for i in range(d):
+        for j in range(i + 1, d):
+            dx, dy = centres[i][0] - centres[j][0], centres[i][1] - centres[j][1]
+            if not (radii[i] + radii[j]) ** 2 < dx * dx + dy * dy:
+                disjoint = False
+    return centres, radii, disjoint
+
+
+@dataclass
+class ExactRoot:
+    """An exact eigenvalue of a block with its exact algebraic multiplicity (by piece)."""
+
+    value: object            # CyclotomicNumber
+    multiplicity: int
+    by_piece: dict           # piece index -> multiplicity
+
+    def conjugate(self):
+        return ExactRoot(self.value.conj(), self.multiplicity, dict(self.by_piece))
+
+
+class BallFactor:
+    """A monic squarefree factor of a block's characteristic polynomial (exact coefficients),
+    whose roots have algebraic multiplicity ``multiplicity`` and none of which is exact
+    (no rational candidate, degree >= 2), with Smith discs at precision ``prec``."""
+
+    def __init__(self, coeffs, multiplicity, sources, max_prec):
+        self.coeffs = coeffs
+        self.multiplicity = multiplicity
+        self.sources = sorted(sources)
+        self.max_prec = max_prec
+        self.real_coefficients = poly_conj(coeffs) == coeffs
+        self.prec = None
+        self.centres, self.radii, self.ok = [], [], False
+        self.reason = ""
+        self._real_cache = {}
+        self.tried = max_prec
+        self._isolate(START_PREC)
+
+    @property
+    def degree(self):
+        return len(self.coeffs) - 1
+
+    def _isolate(self, prec):
+        while prec <= self.max_prec:
+            centres, radii, ok = smith_discs(self.coeffs, prec, self.real_coefficients)
+            self.tried = prec
+            if ok:
+                self.centres, self.radii, self.ok, self.reason = centres, radii, True, ""
+                self.prec = prec
+                self._real_cache = {}
+                return True
+            prec *= 2
+        if not self.ok:
+            self.prec = self.max_prec
+            self.reason = f"root discs of a degree-{self.degree} factor not disjoint at {self.max_prec} bits"
+        return False
+
+    def refine(self):
+        """Double the precision (shrinking the discs); False if the cap is reached.  The
+        discs kept are always the last pairwise disjoint ones (``prec`` is their precision)."""
+        if self.tried * 2 > self.max_prec:
+            return False
+        return self._isolate(self.tried * 2)
+
+    def discs(self):
+        return list(zip(self.centres, self.radii))
+
+    def is_real_root(self, i):
+        """Realness of root i: True (proven real), False (proven non-real: the disc misses the
+        real axis) or None (not decided)."""
+        if i in self._real_cache:
+            return self._real_cache[i]
+        out = None
+        c, r = self.centres[i], self.radii[i]
+        if abs(c[1]) > r:
+            out = False           # the disc does not meet the real axis
+        elif c[1] == 0:
+            if self.real_coefficients:
+                out = True        # conj(root) is a root of f in conj(D) = D, which holds one root
+            else:
+                out = self._real_via_gcd(i)
+        self._real_cache[i] = out
+        return out
+
+    def _real_via_gcd(self, i):
+        # real roots of f are roots of g = gcd(f, conj f) (real coefficients); a g-disc with a real
+        # centre, isolated among g's discs and meeting no f-disc except D_i, holds a real root of f
+        # lying in D_i, which is then the root of D_i.
+        g = poly_gcd(self.coeffs, poly_conj(self.coeffs))
+        if poly_deg(g) < 1:
+            return None
+        if poly_deg(g) == 1:
+            # g = x - v with v real (conj g is also the monic gcd): v is in D_i if a real ball
+            # [lo, hi] containing v lies in D_i (a disc is convex)
+            root = -g[0]
+            x = root.to_acb(self.prec).real
+            lo, hi = _arb_to_fraction(x.lower()), _arb_to_fraction(x.upper())
+            c, r = self.centres[i], self.radii[i]
+            inside = all((v - c[0]) ** 2 + c[1] ** 2 < r * r for v in (lo, hi))
+            return True if inside else None
+        centres, radii, ok = smith_discs(g, self.prec, True)
+        if not ok:
+            return None
+        for cg, rg in zip(centres, radii):
+            if cg[1] != 0:
+                continue
+            clash = False
+            for j, (c, r) in enumerate(self.discs()):
+                if j == i:
+                    continue
+                dx, dy = cg[0] - c[0], cg[1] - c[1]
+                if not (r + rg) ** 2 < dx * dx + dy * dy:
+                    clash = True
+            if not clash:
+                dx, dy = cg[0] - self.centres[i][0], cg[1] - self.centres[i][1]
+                if dx * dx + dy * dy <= (self.radii[i] + rg) ** 2:
+                    return True
+        return None
+
+    def cauchy_bound(self):
+        """Rigorous bound 1 + sum |a_k| on the modulus of every root of the monic f (used
+        when no disjoint discs are available)."""
+        with ctx.workprec(128):
+            total = arb(1)
+            for c in self.coeffs[:-1]:
+                total += c.to_acb(128).abs_upper()
+            return _arb_to_fraction(total.upper())
+
+    def modulus_upper(self, i):
+        if not self.ok:
+            return self.cauchy_bound()
+        c, r = self.centres[i], self.radii[i]
+        with ctx.workprec(self.prec + 20):
+            return _arb_to_fraction((abs(_acb_exact(c)) + arb(fmpq(r.numerator, r.denominator))).upper())
+
+
+class ConjFactor:
+    """The conjugate of a :class:`BallFactor` (block N-nu derived from block nu); shares refinement."""
+
+    def __init__(self, base):
+        self.base = base
+
+    def __getattr__(self, name):
+        return getattr(self.base, name)
+
+    @property
+    def coeffs(self):
+        return poly_conj(self.base.coeffs)
+
+    @property
+    def centres(self):
+        return [(a, -b) for a, b in self.base.centres]
+
+    def discs(self):
+        return list(zip(self.centres, self.base.radii))
+
+    def refine(self):
+        return self.base.refine()
+
+    def is_real_root(self, i):
+        return self.base.is_real_root(i)
+
+    def modulus_upper(self, i):
+        return self.base.modulus_upper(i)
+
+
+# ------------------------------------------------------------------------------------------
+# Block spectrum
+# ------------------------------------------------------------------------------------------
+def _tarjan(adj):
+    n = len(adj)
+    index, low, on_stack, stack, out = [None] * n, [0] * n, [False] * n, [], []
+    counter = [0]
+
+    def visit(v):
+        index[v] = low[v] = counter[0]
+        counter[0] += 1
+        stack.append(v)
+        on_stack[v] = True
+        for w in adj[v]:
+            if index[w] is None:
+                visit(w)
+                low[v] = min(low[v], low[w])
+            elif on_stack[w]:
+                low[v] = min(low[v], index[w])
+        if low[v] == index[v]:
+            comp = []
+            while True:
+                w = stack.pop()
+                on_stack[w] = False
+                comp.append(w)
+                if w == v:
+                    break
+            out.append(sorted(comp))
+
+    for v in range(n):
+        if index[v] is None:
+            visit(v)
+    return out  # reverse topological order of the condensation: dependencies first
+
+
+def _label(piece):
+    name = _NAMED.get(frozenset(piece))
+    return name or "{" + ", ".join(_POINT_OF[i] for i in piece) + "}"
+
+
+@dataclass
+class BlockSpectrum:
+    """All 43 eigenvalues of one block S-hat_nu with exact algebraic multiplicities."""
+
+    N: int
+    nu: int
+    field: object
+    pieces: list                 # index lists, dependencies first
+    piece_deps: list             # piece -> set of pieces it depends on directly
+    piece_charpolys: list        # exact, lowest degree first
+    exact_roots: list            # ExactRoot
+    factors: list                # BallFactor / ConjFactor
+    centre_row_zero: bool
+    block: object = None
+    derived_from: object = None
+    derivation: str = ""
+    jordan: dict = dc_field(default_factory=dict)   # exact rational mu -> Jordan data
+    certificates: dict = dc_field(default_factory=dict)
+
+    def total_multiplicity(self):
+        return (sum(r.multiplicity for r in self.exact_roots)
+                + sum(f.multiplicity * f.degree for f in self.factors))
+
+    def ok(self):
+        return all(f.ok for f in self.factors)
+
+    def reason(self):
+        return "; ".join(f"nu={self.nu}: {f.reason}" for f in self.factors if not f.ok)
+
+    def exact_multiplicity(self, q):
+        return sum(r.multiplicity for r in self.exact_roots if r.value == q)
+
+    def piece_label(self, k):
+        return _label(self.pieces[k])
+
+    def roots(self):
+        """Iterate (key, kind, object, multiplicity): kind 'exact' (object ExactRoot) or
+        'disc' (object (factor, i))."""
+        for k, r in enumerate(self.exact_roots):
+            yield ("e", k), "exact", r, r.multiplicity
+        for k, f in enumerate(self.factors):
+            for i in range(f.degree):
+                yield ("f", k, i), "disc", (f, i), f.multiplicity
+
+    def conjugate(self, nu, reason):
+        out = BlockSpectrum(self.N, nu, self.field, self.pieces, self.piece_deps,
+                            [poly_conj(p) for p in self.piece_charpolys],
+                            [r.conjugate() for r in self.exact_roots],
+                            [ConjFactor(f) for f in self.factors], self.centre_row_zero,
+                            None, self.nu, reason)
+        out.jordan = {mu: dict(data, derived_from=self.nu) for mu, data in self.jordan.items()}
+        out.certificates = self.certificates
+        return out
+
+
+def block_spectrum(block, max_prec=2048):
+    """The spectrum of one exact block S-hat_nu (Section 4): pieces, exact characteristic
+    polynomials, exact roots with exact multiplicities and Smith discs for the other roots.
+
+    Proven: the block is block-triangular over its pieces (checked), its characteristic
+    polynomial is the product of the pieces' (exact), which equals prod (x - v)^m over the
+    exact roots times prod f^k over the ball factors (exact identity, checked); the factors
+    are squarefree and pairwise coprime with no exact root, and each disc (if the factor's
+    ``ok``) holds exactly one root.  Multiplicities sum to 43.
+    """
+    F, n = block.field, block.size()
+    rows = block.rows
+    adj = [[j for j in range(n) if not rows[i][j].is_zero()] for i in range(n)]
+    pieces = _tarjan(adj)
+    where = {}
+    for k, piece in enumerate(pieces):
+        for i in piece:
+            where[i] = k
+    deps = [set() for _ in pieces]
+    for i in range(n):
+        for j in adj[i]:
+            if where[j] > where[i]:
+                raise ArithmeticError("internal error: pieces are not in dependency order")
+            if where[j] != where[i]:
+                deps[where[i]].add(where[j])
+    charpolys = [charpoly(block.submatrix(piece), F) for piece in pieces]
+
+    exact_roots = {}
+    remainders = []
+    # candidates: the fixed rationals and every diagonal entry of a single-point piece, so that no
+    # remainder has a root equal to an exact root (each distinct eigenvalue is listed once)
+    candidates = [F(q) for q in CANDIDATES]
+    for p in charpolys:
+        if poly_deg(p) == 1 and -p[0] not in candidates:
+            candidates.append(-p[0])
+    for k, p in enumerate(charpolys):
+        if poly_deg(p) == 1:           # a single point: its diagonal entry is an exact root
+            key = -p[0]
+            entry = exact_roots.setdefault(key, ExactRoot(key, 0, {}))
+            entry.multiplicity += 1
+            entry.by_piece[k] = entry.by_piece.get(k, 0) + 1
+            continue
+        for q in candidates:
+            m = 0
+            while poly_deg(p) >= 1 and poly_eval(p, q).is_zero():
+                p = poly_div_exact(p, _linear(F, q))
+                m += 1
+            if m:
+                entry = exact_roots.setdefault(q, ExactRoot(q, 0, {}))
+                entry.multiplicity += m
+                entry.by_piece[k] = entry.by_piece.get(k, 0) + m
+        if poly_deg(p) >= 1:
+            remainders.append((k, p))
+
+    # coprime basis of the squarefree parts of all remainders, with multiplicities and sources
+    basis = []   # [poly, multiplicity, set(sources)]
+    certificates = {"squarefree": [], "coprime": []}
+    for k, p in remainders:
+        if modular_squarefree(p):
+            parts = [(p, 1)]
+            certificates["squarefree"].append([k, "mod p"])
+        else:
+            parts = squarefree_decomposition(p)
+            certificates["squarefree"].append([k, "Yun"])
+        for h, mult in parts:
+            new = []
+            for g, m, src in basis:
+                if poly_deg(h) < 1:
+                    new.append([g, m, src])
+                    continue
+                if modular_coprime(g, h):
+                    certificates["coprime"].append([sorted(src), k, "mod p"])
+                    new.append([g, m, src])
+                    continue
+                certificates["coprime"].append([sorted(src), k, "exact gcd"])
+                d = poly_gcd(g, h)
+                if poly_deg(d) < 1:
+                    new.append([g, m, src])
+                    continue
+                rest = poly_div_exact(g, d)
+                if poly_deg(rest) >= 1:
+                    new.append([rest, m, set(src)])
+                new.append([d, m + mult, set(src) | {k}])
+                h = poly_div_exact(h, d)
+            if poly_deg(h) >= 1:
+                new.append([h, mult, {k}])
+            basis = new
+
+    factors = []
+    for g, m, src in basis:
+        if poly_deg(g) == 1:
+            v = -g[0]
+            entry = exact_roots.setdefault(v, ExactRoot(v, 0, {}))
+            entry.multiplicity += m
+            for k in src:
+                # multiplicity of v in piece k, by exact deflation of the piece's polynomial
+                p, mk = charpolys[k], 0
+                while poly_deg(p) >= 1 and poly_eval(p, v).is_zero():
+                    p = poly_div_exact(p, _linear(F, v))
+                    mk += 1
+                entry.by_piece[k] = entry.by_piece.get(k, 0) + mk
+        else:
+            factors.append(BallFactor(g, m, src, max_prec))
+
+    # exact identity: product of piece polynomials = product of the factorisation
+    lhs, rhs = [F.one], [F.one]
+    zeros_l = zeros_r = 0
+    for p in charpolys:
+        if len(p) == 2 and p[0].is_zero():
+            zeros_l += 1
+        else:
+            lhs = poly_mul(lhs, p)
+    for r in exact_roots.values():
+        if r.value.is_zero():
+            zeros_r += r.multiplicity
+        else:
+            for _ in range(r.multiplicity):
+                rhs = poly_mul(rhs, _linear(F, r.value))
+    for f in factors:
+        for _ in range(f.multiplicity):
+            rhs = poly_mul(rhs, f.coeffs)
+    lz = next(i for i, c in enumerate(lhs) if not c.is_zero())
+    rz = next(i for i, c in enumerate(rhs) if not c.is_zero())
+    if lhs[lz:] != rhs[rz:] or zeros_l + lz != zeros_r + rz:
+        raise ArithmeticError("internal error: factorisation does not multiply back to the charpoly")
+
+    roots = sorted(exact_roots.values(), key=lambda r: -abs(complex(r.value.to_acb(53).mid())))
+    out = BlockSpectrum(block.N, block.nu, F, pieces, deps, charpolys, roots, factors,
+                        all(e.is_zero() for e in rows[0]), block)
+    out.certificates = certificates
+    if out.total_multiplicity() != n:
+        raise ArithmeticError("internal error: multiplicities do not sum to the block size")
+    return out
+
+
+# ------------------------------------------------------------------------------------------
+# Jordan structure of an exact eigenvalue
+# ------------------------------------------------------------------------------------------
+def _rank(matrix, F):
+    m = [list(r) for r in matrix]
+    rank, rows = 0, len(m)
+    cols = len(m[0]) if m else 0
+    for c in range(cols):
+        piv = next((r for r in range(rank, rows) if not m[r][c].is_zero()), None)
+        if piv is None:
+            continue
+        m[rank], m[piv] = m[piv], m[rank]
+        inv = m[rank][c].inverse()
+        for r in range(rank + 1, rows):
+            if not m[r][c].is_zero():
+                f = m[r][c] * inv
+                m[r] = [a - f * b for a, b in zip(m[r], m[rank])]
+        rank += 1
+    return rank
+
+
+def _matmul(a, b, F):
+    n, k, m = len(a), len(b), len(b[0])
+    return [[sum((a[i][t] * b[t][j] for t in range(k) if not a[i][t].is_zero()), F.zero)
+             for j in range(m)] for i in range(n)]
+
+
+def nullities(spec, mu, multiplicity=None):
+    """Exact nullities of (S-hat_nu - mu I)^k, k = 1, 2, ... until they reach the algebraic
+    multiplicity m of the exact eigenvalue mu; returns a dict with the subspace E used, the
+    nullities and the Jordan block sizes.  Proof of the reduction: see the module docstring (6)."""
+    F = spec.field
+    mu_F = mu if hasattr(mu, "field") else F(mu)
+    m = spec.exact_multiplicity(mu_F) if multiplicity is None else multiplicity
+    if m == 0:
+        return {"subspace": [], "nullities": [], "jordan_blocks": [], "multiplicity": 0}
+    hit = {k for r in spec.exact_roots if r.value == mu_F for k, mk in r.by_piece.items() if mk}
+    n = len(spec.pieces)
+    # down[k]: pieces k depends on (transitively, including k); pieces are in dependency order
+    down = [None] * n
+    for k in range(n):
+        s = {k}
+        for q in spec.piece_deps[k]:
+            s |= down[q]
+        down[k] = s
+    E = [k for k in range(n) if (down[k] & hit) and any(k in down[h] for h in hit)]
+    idx = sorted(i for k in E for i in spec.pieces[k])
+    A = [[spec.block.rows[i][j] - (mu_F if i == j else F.zero) for j in idx] for i in idx]
+    size = len(idx)
+    out, power, k = [], A, 1
+    while True:
+        nk = size - _rank(power, F)
+        out.append(nk)
+        if nk >= m or (len(out) > 1 and out[-1] == out[-2]) or k > size:
+            break
+        power = _matmul(power, A, F)
+        k += 1
+    if out[-1] != m:
+        raise ArithmeticError("internal error: nullities do not reach the algebraic multiplicity")
+    diffs = [out[0]] + [out[i] - out[i - 1] for i in range(1, len(out))]  # blocks of size >= k
+    sizes = []
+    for s in range(len(diffs)):
+        count = diffs[s] - (diffs[s + 1] if s + 1 < len(diffs) else 0)
+        sizes += [s + 1] * count
+    return {"subspace": idx, "nullities": out, "jordan_blocks": sorted(sizes, reverse=True),
+            "multiplicity": m, "pieces": [spec.piece_label(k) for k in E]}
+
+
+# ------------------------------------------------------------------------------------------
+# The spectral conditions
+# ------------------------------------------------------------------------------------------
+@dataclass
+class SpectrumResult:
+    claims: list
+    summary: dict
+    data: dict
+    spectra: list = dc_field(default_factory=list, repr=False)
+
+
+def _lt(root, t):
+    """|root| < t (t a positive Fraction): True, False (|root| >= t), or None (undecided)."""
+    kind, obj = root
+    if kind == "exact":
+        return _mod_lt_exact(obj.value, t)
+    f, i = obj
+    if not f.ok:
+        return None
+    c, r = f.discs()[i]
+    return _disc_mod_lt(c, r, t)
+
+
+def _lt_lambda(root, lam):
+    """|root| < lambda with lambda exact rational (Fraction) or a real disc (lo, hi)."""
+    if isinstance(lam, Fraction):
+        return _lt(root, lam)
+    lo, hi = lam
+    if lo > 0 and _lt(root, lo) is True:
+        return True
+    if _lt(root, hi) is False:
+        return False
+    return None
+
+
+def _approx_modulus(kind, obj):
+    if kind == "exact":
+        return abs(complex(obj.value.to_acb(53).mid()))
+    f, i = obj
+    if not f.ok:
+        return 0.0
+    c = f.centres[i]
+    return abs(complex(float(c[0]), float(c[1])))
+
+
+def _upper_modulus(kind, obj):
+    if kind == "exact":
+        v = obj.value
+        if v.is_rational():
+            return abs(v.to_fraction())
+        with ctx.workprec(256):
+            return _arb_to_fraction(abs(v.to_acb(256)).upper())
+    f, i = obj
+    return f.modulus_upper(i)
+
+
+class _Analysis:
+    """One evaluation of every decision on the current discs; ``pending`` holds factors to refine."""
+
+    def __init__(self, weights, spectra):
+        self.w, self.N, self.spectra = weights, weights.N, spectra
+        self.pending = set()
+        self.inconclusive = []
+        N = self.N
+        self.items = []   # (nu, key, kind, obj, multiplicity) over S^[N] (centre zero removed)
+        for spec in spectra:
+            removed = spec.nu == 0
+            for key, kind, obj, m in spec.roots():
+                if not removed and kind == "exact" and obj.value.is_zero():
+                    m -= 1
+                    removed = True
+                if m:
+                    self.items.append((spec.nu, key, kind, obj, m))
+        self.structure_ok = all(s.ok() for s in spectra)
+        self.run()
+
+    def decide(self, kind, obj, result, what):
+        if result is None and kind == "disc":
+            self.pending.add(obj[0].base if hasattr(obj[0], "base") else obj[0])
+            self.inconclusive.append(what)
+        return result
+
+    def run(self):
+        N, spectra = self.N, self.spectra
+        one = [(nu, m) for nu, key, kind, obj, m in self.items if kind == "exact" and obj.value == 1]
+        self.one_ok = one == [(0, 1)]
+        self.one_where = one
+        # 1. convergence: every eigenvalue other than the simple 1 of block 0 has modulus < 1
+        bad1, und1 = [], []
+        for nu, key, kind, obj, m in self.items:
+            if kind == "exact" and obj.value == 1:
+                continue
+            res = self.decide(kind, obj, _lt((kind, obj), ONE), f"|.|<1 at nu={nu}")
+            if res is False:
+                bad1.append(self.describe(nu, kind, obj))
+            elif res is None:
+                und1.append(nu)
+        self.bad_lt1, self.und_lt1 = bad1, und1
+        # 2. subdominant candidate: the largest non-1 eigenvalue of block 1 (a float only guides the choice)
+        self.lam = None
+        self.lam_info = {}
+        cands = [(nu, key, kind, obj, m) for nu, key, kind, obj, m in self.items
+                 if nu == 1 % N and not (kind == "exact" and obj.value == 1)]
+        self.c1_problems, self.c1_undecided = [], []
+        if cands:
+            nu, key, kind, obj, m = max(cands, key=lambda t: _approx_modulus(t[2], t[3]))
+            self.lam_key = key
+            partner_nu = (N - 1) % N
+            self.lam_partner = (partner_nu, key)
+            if kind == "exact" and spectra[partner_nu].derived_from is None and partner_nu != nu:
+                conj_v = obj.value.conj()
+                keys = [k for k, r in enumerate(spectra[partner_nu].exact_roots) if r.value == conj_v]
+                self.lam_partner = (partner_nu, ("e", keys[0]) if keys else None)
+            info = self.lam_info
+            info["multiplicity_block_1"] = m
+            if m != 1:
+                self.c1_problems.append(f"subdominant candidate has multiplicity {m} in block 1")
+            if kind == "exact":
+                v = obj.value
+                info["value"] = _exact_str(v)
+                if not v.is_real():
+                    self.c1_problems.append("subdominant candidate is not real")
+                elif v.sign() <= 0:
+                    self.c1_problems.append("subdominant candidate is not positive")
+                else:
+                    self.lam = v.to_fraction() if v.is_rational() else None
+                    if self.lam is None:
+                        with ctx.workprec(512):
+                            x = v.to_acb(512).real
+                        self.lam = (_arb_to_fraction(x.lower()), _arb_to_fraction(x.upper()))
+                pm = spectra[partner_nu].exact_multiplicity(v.conj()) if v.is_real() else 0
+                info["multiplicity_block_N-1"] = pm
+                if pm != 1:
+                    self.c1_problems.append(f"block {partner_nu} has the subdominant candidate with multiplicity {pm}")
+                info["exact"] = True
+            else:
+                f, i = obj
+                info["exact"] = False
+                real = f.is_real_root(i) if f.ok else None
+                c, r = f.discs()[i] if f.ok else ((Fraction(0), Fraction(0)), None)
+                if real is False:
+                    self.c1_problems.append("subdominant candidate is not real: " + self.describe(nu, kind, obj))
+                elif real is None:
+                    self.decide(kind, obj, None, "realness of the subdominant eigenvalue")
+                    self.c1_undecided.append("realness of the subdominant eigenvalue not proven")
+                elif c[0] - r <= 0:
+                    self.decide(kind, obj, None, "positivity of the subdominant eigenvalue")
+                    self.c1_undecided.append("positivity of the subdominant eigenvalue not proven")
+                else:
+                    self.lam = (c[0] - r, c[0] + r)
+                    with ctx.workprec(max(f.prec, 64) + 8):
+                        info["value"] = arb(_fmpq(c[0]), _fmpq(r)).str(25)
+                    info["disc"] = {"centre": [str(c[0]), str(c[1])], "radius": str(r)}
+                if spectra[partner_nu].derived_from != 1 % N and partner_nu != 1 % N:
+                    self.c1_undecided.append("equality of the subdominant eigenvalues of blocks 1 and "
+                                             f"{partner_nu} not provable without real weights")
+                info["multiplicity_block_N-1"] = m
+        else:
+            self.c1_problems.append("block 1 has no eigenvalue other than 1")
+        # 3. strict dominance of lambda over all other eigenvalues except 1
+        self.dominance_bad, self.dominance_und = [], []
+        if self.lam is not None:
+            if isinstance(self.lam, tuple) and not self.lam[1] < 1:
+                self.c1_undecided.append("subdominant eigenvalue not proven < 1")
+            for nu, key, kind, obj, m in self.items:
+                if kind == "exact" and obj.value == 1:
+                    continue
+                mm = m - (1 if self.is_lambda(nu, key) else 0)
+                if mm == 0:
+                    continue
+                res = _lt_lambda((kind, obj), self.lam)
+                if res is None:
+                    self.decide(kind, obj, None, f"|.| < lambda at nu={nu}")
+                    if self.lam_info.get("exact") is False and kind == "disc":
+                        lf = self.lam_obj()
+                        if lf is not None:
+                            self.pending.add(lf.base if hasattr(lf, "base") else lf)
+                    self.dominance_und.append(nu)
+                elif res is False:
+                    self.dominance_bad.append(self.describe(nu, kind, obj))
+        # 4. eta = 1/4 and the remaining eigenvalues
+        q = self.w.field(QUARTER)
+        self.eta_nus = sorted(nu for nu, key, kind, obj, m in self.items if kind == "exact" and obj.value == q)
+        self.eta_mult = sum(m for nu, key, kind, obj, m in self.items if kind == "exact" and obj.value == q)
+        self.rest_bad, self.rest_und, self.per_nu_max = [], [], {}
+        self.per_nu_bound = {}
+        for nu, key, kind, obj, m in self.items:
+            if kind == "exact" and (obj.value == 1 or obj.value == q):
+                continue
+            if self.is_lambda(nu, key) and m == 1:
+                continue
+            up = _upper_modulus(kind, obj)
+            self.per_nu_max[nu] = max(self.per_nu_max.get(nu, Fraction(0)), up)
+            res = self.decide(kind, obj, _lt((kind, obj), QUARTER), f"|.| < 1/4 at nu={nu}")
+            previous = self.per_nu_bound.get(nu, True)
+            if res is False:
+                self.rest_bad.append(self.describe(nu, kind, obj))
+                self.per_nu_bound[nu] = False
+            elif res is None:
+                self.rest_und.append(nu)
+                self.per_nu_bound[nu] = previous if previous is False else "inconclusive"
+            else:
+                self.per_nu_bound[nu] = previous
+
+    def lam_obj(self):
+        for nu, key, kind, obj, m in self.items:
+            if nu == 1 % self.N and key == self.lam_key and kind == "disc":
+                return obj[0]
+        return None
+
+    def is_lambda(self, nu, key):
+        if not hasattr(self, "lam_key"):
+            return False
+        return (nu == 1 % self.N and key == self.lam_key) or (nu, key) == self.lam_partner
+
+    def describe(self, nu, kind, obj):
+        if kind == "exact":
+            return f"{_exact_str(obj.value)} at nu={nu}"
+        f, i = obj
+        if not f.ok:
+            return f"a root of an unresolved degree-{f.degree} factor at nu={nu}"
+        c = f.centres[i]
+        return f"~{float(c[0]):.6g}{float(c[1]):+.6g}i (|.| ~ {_approx_modulus(kind, obj):.6g}) at nu={nu}"
+
+
+def _tri(ok, undecided):
+    if ok is False:
+        return False
+    if undecided:
+        return "inconclusive"
+    return True
+
+
+def analyse_spectrum(weights, blocks, max_prec=2048):
+    """The spectral conditions of Sections 5.1-5.2 (5.4 for N = 3) for S^[N], proven.
+
+    ``blocks`` are the exact blocks S-hat_0..S-hat_{N-1} (:func:`certify.blocks.fourier_blocks`).
+    Returns a :class:`SpectrumResult` whose claims are
+
+    - ``block_spectra``: every block's 43 eigenvalues are enclosed (exact roots or disjoint Smith
+      discs) with exact multiplicities summing to 43;
+    - ``eigenvector_1``: S-hat_0 1 = 1 exactly (rows of S-hat_0 sum to 1; Section 5.2 after Condition 1.a);
+    - ``convergence`` (Section 5.1, Zorin 1997): 1 is an eigenvalue of block 0 only, algebraically
+      simple, with the constant eigenvector; every other eigenvalue of S^[N] has modulus < 1;
+    - ``c1_spectrum`` (Section 5.1, eq. (5.1)): 1 = lambda_0 > lambda = lambda_1 = lambda_2 > |lambda_3|,
+      lambda real positive, algebraically (hence geometrically) simple in each of the blocks 1 and N-1
+      and nowhere else, so F(lambda) = {1, N-1} (Condition 2.a/2.b);
+    - ``geometric_multiplicity_half``: exact nullity of S-hat_nu - 1/2 I for nu = 1, N-1;
+    - ``bounded_curvature_spectrum`` (Section 5.1 bullets, Section 5.2, Remark 5.4): c1_spectrum with
+      lambda = 1/2 exactly, eta = 1/4 exactly an eigenvalue whose Fourier indices contain {0, 2, N-2}
+      and whose multiplicity is >= 3 (N >= 4); for N = 3 only 0 in F(eta) (Condition 3.b); every
+      eigenvalue other than 1, 1/2 and 1/4 has modulus < 1/4 strictly;
+    - ``eta_multiplicity``: the exact multiplicity of 1/4 against Remark 5.1 (2N-4 odd N, 2N-3 even N);
+    - ``jordan_eta``: Jordan block sizes of 1/4 in every block, from exact nullities;
+    - ``condition4_vs_spectrum``: Condition 4.a/4.b (:func:`certify.conditions.table3`) beside the
+      per-nu eigenvalue bound it is meant to imply.
+
+    A result is True (proven), False (refuted, proven) or "inconclusive" (precision cap reached).
+    """
+    N, F = weights.N, weights.field
+    real = reality_claim(weights)
+    use_conj = real.result is True
+    spectra = [None] * N
+    reason = "S-hat_{N-nu} = conj(S-hat_nu): all weights are real (exact), entries are sums of weights times omega^(k nu)"
+    for nu in range(N):
+        partner = (N - nu) % N
+        if use_conj and partner < nu:
+            spectra[nu] = spectra[partner].conjugate(nu, reason)
+        else:
+            spectra[nu] = block_spectrum(blocks[nu], max_prec)
+
+    # every decision is re-evaluated on the current discs; undecided ones refine their factors
+    while True:
+        an = _Analysis(weights, spectra)
+        if not an.pending or not any([f.refine() for f in an.pending]):
+            break
+
+    # Jordan data (exact), computed on source blocks, copied to derived ones
+    for spec in spectra:
+        if spec.derived_from is None:
+            for mu in (QUARTER, HALF):
+                if spec.exact_multiplicity(F(mu)):
+                    spec.jordan[str(mu)] = nullities(spec, mu)
+    for spec in spectra:
+        if spec.derived_from is not None:
+            src = spectra[spec.derived_from]
+            spec.jordan = {mu: dict(d, derived_from=src.nu) for mu, d in src.jordan.items()}
+
+    claims = []
+    # block spectra
+    structure = all(s.ok() for s in spectra)
+    claims.append(Claim("block_spectra", "Section 4: spectrum of every block S-hat_nu (pieces as in (4.3))",
+                        "exact SCC pieces, Faddeev-LeVerrier, candidate roots, Yun + coprime basis over Q(zeta_M); "
+                        "Smith discs with Arb radii, disjointness in exact rationals",
+                        True if structure else "inconclusive",
+                        {"multiplicities_sum_to_43": all(s.total_multiplicity() == 43 for s in spectra),
+                         "derived_by_conjugation": [s.nu for s in spectra if s.derived_from is not None]},
+                        "; ".join(s.reason() for s in spectra if not s.ok())))
+    # eigenvector of 1
+    rows0 = blocks[0].rows
+    bad_rows = [i for i, row in enumerate(rows0) if sum(row, F.zero) != 1]
+    claims.append(Claim("eigenvector_1", "Section 5.2 (z_0 = 1, Condition " + condition_name(1, N) + ")",
+                        "exact row sums of S-hat_0", not bad_rows, {"rows_not_summing_to_1": bad_rows},
+                        f"rows {bad_rows} of S-hat_0 do not sum to 1" if bad_rows else ""))
+    # convergence
+    conv_ok = an.one_ok and not an.bad_lt1 and not bad_rows
+    conv_res = _tri(False if not conv_ok else True, an.und_lt1 or not structure)
+    r = []
+    if not an.one_ok:
+        r.append(f"eigenvalue 1 occurs as (nu, multiplicity) {an.one_where}, expected [(0, 1)]")
+    if an.bad_lt1:
+        r.append("modulus >= 1: " + ", ".join(an.bad_lt1[:4]))
+    if bad_rows:
+        r.append("constant vector is not an eigenvector of 1")
+    if conv_res == "inconclusive":
+        r.append(f"undecided |.| < 1 at nu in {sorted(set(an.und_lt1))} at {max_prec} bits")
+    claims.append(Claim("convergence", "Section 5.1 (Zorin 1997): lambda_0 = 1 simple, F(1) = 0, z_0 = 1, |lambda_i| < 1",
+                        "exact root 1 and multiplicity; Smith discs vs |z| < 1 in exact rationals",
+                        conv_res, {"one": [list(x) for x in an.one_where]}, "; ".join(r)))
+    # geometric multiplicity of 1/2
+    geo = {}   # geometric multiplicity of 1/2 (exact nullity) in blocks 1 and N-1
+    for nu in sorted({1 % N, (N - 1) % N}):
+        j = spectra[nu].jordan.get(str(HALF))
+        geo[nu] = j["nullities"][0] if j else 0
+    # c1
+    c1_bad = bool(an.c1_problems or an.dominance_bad)
+    c1_und = bool(an.c1_undecided or an.dominance_und or not structure)
+    c1_res = _tri(False if (c1_bad or conv_res is False) else True, c1_und or conv_res != True)
+    r = list(an.c1_problems) + list(an.c1_undecided)
+    if an.dominance_bad:
+        r.append("not strictly dominated by lambda: " + ", ".join(an.dominance_bad[:4]))
+    if an.dominance_und:
+        r.append(f"dominance undecided at nu in {sorted(set(an.dominance_und))}")
+    if conv_res is not True:
+        r.append("convergence not proven")
+    lam_exact = bool(an.lam_info.get("exact")) and an.lam == HALF
+    if isinstance(an.lam, Fraction):
+        sub_mult = sum(m for nu, key, kind, obj, m in an.items if kind == "exact" and obj.value == F(an.lam))
+    else:   # a simple root in block 1 and its conjugate in block N-1 (or an irrational exact root)
+        sub_mult = 2 if an.lam is not None and c1_res is True else 0
+    # lambda simple in blocks 1 and N-1 (algebraically) => geometrically simple there
+    lam_geo = ({str(k): v for k, v in geo.items()} if lam_exact
+               else {str(k): 1 for k in geo} if c1_res is True else {})
+    claims.append(Claim("c1_spectrum", "Section 5.1, eq. (5.1); Condition " + condition_name(2, N),
+                        "exact roots / Smith discs; strict dominance in exact rationals; realness by conjugate symmetry of a disc",
+                        c1_res, {"lambda": an.lam_info, "algebraic_multiplicity": sub_mult,
+                                 "geometric_multiplicity": lam_geo,
+                                 "fourier_indices": sorted({1 % N, (N - 1) % N})}, "; ".join(r)))
+    geo_ok = all(v == 1 for v in geo.values()) and lam_exact
+    claims.append(Claim("geometric_multiplicity_half", "Section 5.1: lambda = 1/2 with two independent eigenvectors (blocks 1, N-1)",
+                        "exact nullity of S-hat_nu - I/2 on the pieces between 1/2-pieces (module docstring, 6)",
+                        geo_ok, {"nullity": {str(k): v for k, v in geo.items()}},
+                        "" if geo_ok else f"nullities of S-hat_nu - I/2 for nu = 1, N-1: {geo}"))
+    # bounded curvature
+    need = {0} if N == 3 else {0, 2 % N, (N - 2) % N}
+    hard, soft = [], []
+    if c1_res is False:
+        hard.append("C1 spectrum fails")
+    elif c1_res != True:
+        soft.append("C1 spectrum not proven")
+    if not lam_exact and an.lam is not None:
+        hard.append("subdominant eigenvalue is not exactly 1/2"
+                    + (f" (~{an.lam_info.get('value')})" if an.lam_info.get("value") else ""))
+    elif not lam_exact:
+        soft.append("subdominant eigenvalue not identified")
+    if not need <= set(an.eta_nus):
+        hard.append(f"exact 1/4 missing at nu in {sorted(need - set(an.eta_nus))}")
+    if N >= 4 and an.eta_mult < 3:
+        hard.append(f"multiplicity of 1/4 is {an.eta_mult} < 3")
+    if an.rest_bad:
+        hard.append("modulus >= 1/4: " + ", ".join(an.rest_bad[:4]))
+    if an.rest_und:
+        soft.append(f"|.| < 1/4 undecided at nu in {sorted(set(an.rest_und))} at {max_prec} bits")
+    bc_res = False if hard else ("inconclusive" if soft else True)
+    jordan = {str(s.nu): s.jordan.get(str(QUARTER)) for s in spectra if s.jordan.get(str(QUARTER))}
+    claims.append(Claim("bounded_curvature_spectrum",
+                        "Section 5.1 (lambda = 1/2, eta = lambda^2, F(eta) >= {0, 2, N-2}), Section 5.2 Conditions 3-4, "
+                        "Remark 5.4 (N = 3: F(eta) = {0})",
+                        "exact roots 1/2, 1/4 and multiplicities; Smith discs vs |z| < 1/4 in exact rationals",
+                        bc_res, {"eta": "1/4", "eta_multiplicity": an.eta_mult, "eta_fourier_indices": sorted(set(an.eta_nus)),
+                                 "required_fourier_indices": sorted(need),
+                                 "jordan_blocks_eta": {k: v["jordan_blocks"] for k, v in jordan.items()}},
+                        "; ".join(hard + soft)))
+    # Remark 5.1
+    expected = 2 * N - 4 if N % 2 else 2 * N - 3
+    claims.append(Claim("eta_multiplicity", "Remark 5.1: m(eta) = 2N-4 (N odd), 2N-3 (N even)",
+                        "sum of exact multiplicities of 1/4", an.eta_mult == expected,
+                        {"multiplicity": an.eta_mult, "remark_5_1": expected,
+                         "per_nu": {str(s.nu): s.exact_multiplicity(F(QUARTER)) for s in spectra}},
+                        "" if an.eta_mult == expected else
+                        f"multiplicity of 1/4 is {an.eta_mult}, Remark 5.1 gives {expected}"
+                        + (f" (no exact 1/4 at nu = N/2 = {N // 2})" if N % 2 == 0 and N // 2 not in an.eta_nus else "")))
+    semisimple = all(all(b == 1 for b in v["jordan_blocks"]) for v in jordan.values())
+    claims.append(Claim("jordan_eta", "Jordan structure of eta = 1/4 (reported; Section 5.1 asks for its multiplicity only)",
+                        "exact ranks of (S-hat_nu - I/4)^k on the pieces between 1/4-pieces (module docstring, 6)",
+                        True, {"per_nu": {k: {"nullities": v["nullities"], "jordan_blocks": v["jordan_blocks"],
+                                              "pieces": v["pieces"]} for k, v in jordan.items()},
+                               "semisimple": semisimple}))
+    # Condition 4 beside the per-nu bound
+    c4 = table3(weights)[3]
+    per_nu = {}
+    for s in spectra:
+        k3 = next((k for k, p in enumerate(s.pieces) if 2 in p), None)
+        k3_eta = sum(r.by_piece.get(k3, 0) for r in s.exact_roots if r.value == F(QUARTER))
+        per_nu[str(s.nu)] = {"condition": c4.values["per_nu"][s.nu], "spectral_bound": an.per_nu_bound.get(s.nu, True),
+                             "K3_eta_multiplicity": k3_eta}
+    notes = [f"nu={k}: Condition {c4.name} {v['condition']}, but every eigenvalue other than 1, 1/2, 1/4 has modulus < 1/4"
+             for k, v in per_nu.items() if v["condition"] != "holds" and v["spectral_bound"] is True]
+    broken = [k for k, v in per_nu.items() if v["condition"] == "holds" and v["spectral_bound"] is False]
+    open_ = [k for k, v in per_nu.items() if v["condition"] == "holds" and v["spectral_bound"] not in (True, False)]
+    c4_reason = (f"Condition {c4.name} holds but the bound fails at nu in {broken}" if broken else
+                 f"bound undecided at nu in {open_}" if open_ else "")
+    claims.append(Claim("condition4_vs_spectrum", f"Condition {c4.name} (Section 5.2 / 5.4) against the eigenvalues it bounds",
+                        "table3 (exact) beside the per-nu bound |lambda| < 1/4 (except exact 1, 1/2, 1/4)",
+                        False if broken else ("inconclusive" if open_ else True),
+                        {"condition": c4.name, "condition_result": c4.result, "per_nu": per_nu, "notes": notes},
+                        c4_reason))
+
+    per_nu_max = {nu: decimal_up(v) for nu, v in sorted(an.per_nu_max.items())}
+    overall = max(an.per_nu_max.values()) if an.per_nu_max else Fraction(0)
+    sub = an.lam_info.get("value", "")
+    reasons = [f"{c.name}: {c.reason}" for c in claims
+               if c.name in ("block_spectra", "convergence", "c1_spectrum", "bounded_curvature_spectrum") and c.result is not True]
+    summary = {"convergence": conv_res is True, "c1_spectrum": c1_res is True,
+               "bounded_curvature_spectrum": bc_res is True, "subdominant": sub,
+               "subdominant_multiplicity": sub_mult, "eta_multiplicity": an.eta_mult,
+               "max_other_modulus": decimal_up(overall), "reason": "; ".join(reasons)}
+    data = _data(weights, spectra, an, per_nu_max, real)
+    return SpectrumResult(claims, summary, data, spectra)
+
+
+def _poly_data(p):
+    return [exact(c) for c in p]
+
+
+def _data(weights, spectra, an, per_nu_max, real):
+    N = weights.N
+    blocks = []
+    for s in spectra:
+        entry = {
+            "nu": s.nu,
+            "derived": s.derived_from is not None,
+            "derived_from": s.derived_from,
+            "derivation": s.derivation,
+            "pieces": [{"indices": p, "label": _label(p),
+                        "depends_on": sorted(s.piece_deps[k]), "charpoly": _poly_data(s.piece_charpolys[k])}
+                       for k, p in enumerate(s.pieces)],
+            "centre_row_zero": s.centre_row_zero,
+            "exact_roots": [{"value": exact(r.value), "value_str": _exact_str(r.value), "multiplicity": r.multiplicity,
+                             "by_piece": {str(k): m for k, m in sorted(r.by_piece.items())}} for r in s.exact_roots],
+            "factors": [],
+            "multiplicity_total": s.total_multiplicity(),
+            "max_other_modulus": per_nu_max.get(s.nu, "0"),
+            "jordan": s.jordan,
+            "certificates": s.certificates,
+        }
+        for f in s.factors:
+            fd = {"coeffs": _poly_data(f.coeffs), "degree": f.degree, "multiplicity": f.multiplicity,
+                  "sources": f.sources, "prec": f.prec, "real_coefficients": f.real_coefficients,
+                  "discs_disjoint": f.ok, "discs": []}
+            if f.ok:
+                for i, (c, r) in enumerate(f.discs()):
+                    with ctx.workprec(max(f.prec, 64) + 8):
+                        z = _acb_exact(c)
+                        rr = arb(fmpq(r.numerator, r.denominator))
+                    fd["discs"].append({"centre": cball(z), "radius": ball(rr),
+                                        "modulus_upper": decimal_up(f.modulus_upper(i)),
+                                        "real_proven": bool(f.is_real_root(i)) if c[1] == 0 else False})
+            else:
+                fd["reason"] = f.reason
+            entry["factors"].append(fd)
+        blocks.append(entry)
+    return {
+        "N": N, "field_M": weights.field.M, "block_size": 43,
+        "eigenvalue_count": 42 * N + 1,
+        "real_weights": real.result is True,
+        "smith_theorem": "monic squarefree f of degree d, distinct centres z_i: roots lie in the union of "
+                         "D(z_i, d |f(z_i)| / prod_{j != i} |z_i - z_j|); a component of k discs holds k roots",
+        "candidates": [str(q) for q in CANDIDATES],
+        "modular_image": {"p": modular_image(weights.field.M)[0], "zeta_image": modular_image(weights.field.M)[1],
+                          "meaning": "zeta_M -> zeta_image mod p; 'mod p' certificates: gcd(phi f, phi f') = 1 "
+                                     "(squarefree) or gcd(phi f, phi g) = 1 (coprime) in F_p[x]"},
+        "blocks": blocks,
+        "eta_fourier_indices": sorted(set(an.eta_nus)),
+        "eta_multiplicity": an.eta_mult,
+    }
