@@ -1,0 +1,104 @@
+"""The command line: valence parsing, one-line errors, runs, reuse, atomic files, interruption."""
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+from certify.cli import main, parse_valences
+from helpers import write_variant
+
+
+def run_cli(*args):
+    return subprocess.run([sys.executable, "-m", "certify.cli", *args], capture_output=True, text=True)
+
+
+def test_parse_valences():
+    assert parse_valences("3..6") == [3, 4, 5, 6]
+    assert parse_valences("3,5,7") == [3, 5, 7]
+    assert parse_valences("5,3..4") == [3, 4, 5]
+
+
+@pytest.mark.parametrize("text", ["2", "1..5", "0,3", "x", "5..3", "3..", ""])
+def test_bad_valences_exit_2_with_one_line(text, tmp_path):
+    r = run_cli("--scheme", "novara-romani", "--N", text, "--out", str(tmp_path))
+    assert r.returncode == 2
+    lines = r.stderr.strip().splitlines()
+    assert lines[-1].startswith("certify: error:") and "Traceback" not in r.stderr
+    assert not any(tmp_path.iterdir())
+
+
+def test_only_n4_is_nothing_to_do(tmp_path):
+    r = run_cli("--scheme", "deng-ma", "--N", "4", "--out", str(tmp_path))
+    assert r.returncode == 2 and "N = 4 is the regular valence" in r.stderr
+
+
+def test_malformed_scheme_exit_2_names_file_and_weight(tmp_path):
+    path = write_variant(tmp_path, "novara-romani",
+                         [(r'^beta = \{ default = "-9/\(128\*\(N-2\)\)"', 'beta = { default = "-9/(128*(N-9))"')])
+    out = tmp_path / "out"
+    r = run_cli("--scheme", str(path), "--N", "3,5..12", "--out", str(out))
+    assert r.returncode == 2 and "Traceback" not in r.stderr
+    line = r.stderr.strip().splitlines()[-1]
+    assert str(path) in line and "beta_7 (j=4) at N=9: division by zero" in line
+    assert not out.exists()  # failed before any file was written
+
+
+def test_code_in_scheme_is_rejected(tmp_path):
+    path = write_variant(tmp_path, "novara-romani", [(r'"2" = "81/256", "3"', '"2" = "__import__(\'os\').getcwd()", "3"')])
+    r = run_cli("--scheme", str(path), "--N", "5", "--out", str(tmp_path / "o"))
+    assert r.returncode == 2 and "unknown name '__import__'" in r.stderr and "beta" in r.stderr
+
+
+def test_run_writes_certificates_and_reuses_them(tmp_path, capsys):
+    out = tmp_path / "certs"
+    assert main(["--scheme", "novara-romani", "--N", "3,5", "--out", str(out)]) == 0
+    table = capsys.readouterr().out
+    assert "certified" in table and "2 of 2 valences certified" in table
+    files = sorted((out / "novara-romani").glob("N*.json"))
+    assert [f.name for f in files] == ["N003.json", "N005.json"]
+    assert (out / "novara-romani" / "INDEX.md").exists()
+    first = json.loads(files[1].read_text())
+    s = first["certificate"]["summary"]
+    assert s["certified"] and s["scheme"] == "novara-romani" and s["N"] == 5
+    assert set(s["conditions"]) == {"1.a", "2.a", "3.a", "4.a"}
+    # a second run reuses both
+    assert main(["--scheme", "novara-romani", "--N", "3,5", "--out", str(out)]) == 0
+    assert "0 computed" in capsys.readouterr().out
+    # --force recomputes, and the hashed content is byte-identical
+    assert main(["--scheme", "novara-romani", "--N", "5", "--out", str(out), "--force"]) == 0
+    again = json.loads(files[1].read_text())
+    assert again["content_sha256"] == first["content_sha256"]
+    assert again["certificate"] == first["certificate"]
+
+
+def test_interrupted_run_is_completed_without_redoing(tmp_path):
+    out = tmp_path / "certs"
+    args = [sys.executable, "-m", "certify.cli", "--scheme", "deng-ma", "--N", "5..14", "--out", str(out)]
+    proc = subprocess.Popen(args, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    folder = out / "deng-ma"
+    deadline = time.time() + 120
+    while time.time() < deadline and len(list(folder.glob("N*.json"))) < 2:
+        time.sleep(0.05)
+    proc.send_signal(signal.SIGKILL)
+    proc.wait()
+    done = sorted(f.name for f in folder.glob("N*.json"))
+    assert 2 <= len(done) < 10
+    assert not [f for f in folder.iterdir() if f.name.startswith(".")]  # no partial file
+    mtimes = {f: os.stat(folder / f).st_mtime_ns for f in done}
+    r = subprocess.run(args, capture_output=True, text=True)
+    assert r.returncode == 0, r.stdout + r.stderr
+    assert len(list(folder.glob("N*.json"))) == 10
+    assert all(os.stat(folder / f).st_mtime_ns == t for f, t in mtimes.items())
+    assert f"{len(done)} unchanged" in r.stdout
+
+
+def test_failing_valence_exits_1(tmp_path, capsys):
+    path = write_variant(tmp_path, "novara-romani", [(r'"1" = "1/2 \+ 1/\(4\*N\)"', '"1" = "1/2 + 1/(4*N) + 2^-60"')])
+    assert main(["--scheme", str(path), "--N", "5", "--out", str(tmp_path / "o")]) == 1
+    assert "not certified" in capsys.readouterr().out
