@@ -30,7 +30,7 @@ denominator den > 0, as den <= K num and num <= K den.
 
 Rigour: fixed-point integer interval arithmetic
 ------------------------------------------------
-Every net entry is an integer interval [lo, hi] in units of 2^-P (default P = 40; if a
+Every net entry is an integer interval [lo, hi] in units of 2^-P (default P = 44; if a
 magnitude bound fails, check_regularity retries with P - 8), held
 in numpy int64 arrays of shape (count, 6, 6), batched over a whole level of all 24
 quadtrees.  Integer addition, subtraction and multiplication by small constants are
@@ -80,7 +80,7 @@ __all__ = ["RegularityResult", "check_regularity", "initial_nets", "refine", "co
            "inequality_matrix", "exact_inequalities", "condition_5a_exact", "nets_sha256", "le_K",
            "run_quadtrees", "replay", "tree_levels", "INEQUALITIES", "CHILD_ORDER", "P_DEFAULT", "K_LO", "K_HI"]
 
-P_DEFAULT = 40
+P_DEFAULT = 44                     # |coordinates| <= 1 here (v_37 = 1), room up to 8
 MAG_BITS = 47                      # |net entry| <= 2^47 units at every level
 K_LO = (985, 169)                  # 985/169 < 3 + 2 sqrt(2)   (convergents of K)
 K_HI = (1189, 204)                 # 1189/204 > 3 + 2 sqrt(2)

@@ -13,8 +13,8 @@ from flint import arb, ctx, fmpq
 from certify.blocks import fourier_block
 from certify.charmap import CHECKS, _layout, point_balls, subdominant_eigenvector
 from certify.regularity import (INEQUALITIES, K_HI, K_LO, check_regularity, condition_5a, condition_5a_exact,
-                                exact_inequalities, inequality_matrix, initial_nets, le_K, refine, replay,
-                                tree_levels)
+                                exact_inequalities, inequality_matrix, initial_nets, le_K, nets_sha256, refine,
+                                replay, tree_levels)
 from certify.scheme import load_scheme
 from certify.topology import INDEX, POINTS, normalize
 from helpers import PAPER_SCHEMES, VALENCES, write_variant
@@ -388,6 +388,11 @@ def test_le_K_exact_at_the_boundary():
 def test_replay_and_tree_strings():
     w, r = _run("deng-ma", 20)
     lo, hi = r.nets
+    fp = r.data["fixed_point"]
+    # a checker recomputes the canonical initial nets from the exact eigenvector: same bytes
+    lo2, hi2 = initial_nets(subdominant_eigenvector(fourier_block(w, 1)), fp["P"])
+    assert np.array_equal(lo2, np.array(fp["initial_nets"]["lo"])) and np.array_equal(hi2, hi)
+    assert nets_sha256(lo2, hi2) == fp["initial_nets_sha256"]
     trees = [c["tree"] for c in r.data["checks"]]
     out = replay(lo, hi, trees)
     assert all(o["passed"] for o in out)
