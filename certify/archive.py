@@ -11,7 +11,7 @@ from pathlib import Path
 from . import __version__
 from .certificate import CertificateError, read_certificate, write_atomic_text
 
-__all__ = ["existing_matches", "write_index", "index_markdown"]
+__all__ = ["existing_matches", "write_index", "index_markdown", "remove_stale_temporaries"]
 
 
 def existing_matches(path, scheme, N, max_depth):
@@ -28,6 +28,12 @@ def existing_matches(path, scheme, N, max_depth):
             and content.get("options") == {"max_depth": max_depth}):
         return content["summary"]
     return None
+
+
+def remove_stale_temporaries(folder):
+    """Delete temporary files left by a killed run (``.NXXX.json.*.tmp``, never a certificate)."""
+    for tmp in Path(folder).glob(".N*.json.*.tmp"):
+        tmp.unlink(missing_ok=True)
 
 
 def index_markdown(folder):

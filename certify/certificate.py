@@ -132,6 +132,9 @@ def write_atomic_text(path, text):
             fh.write(text)
             fh.flush()
             os.fsync(fh.fileno())
+        umask = os.umask(0)
+        os.umask(umask)
+        os.chmod(tmp, 0o666 & ~umask)  # mkstemp creates 0600; give the file ordinary permissions
         os.replace(tmp, path)
     except BaseException:
         Path(tmp).unlink(missing_ok=True)
@@ -139,8 +142,8 @@ def write_atomic_text(path, text):
 
 
 def write_atomic(path, document):
-    """Write a certificate document as indented, key-sorted JSON, atomically."""
-    write_atomic_text(path, json.dumps(document, sort_keys=True, indent=1, ensure_ascii=True) + "\n")
+    """Write a certificate document as compact, key-sorted JSON, atomically."""
+    write_atomic_text(path, json.dumps(document, sort_keys=True, separators=(",", ":"), ensure_ascii=True) + "\n")
 
 
 def make_document(content, timings):

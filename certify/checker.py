@@ -23,65 +23,15 @@ import sys
 from fractions import Fraction
 from pathlib import Path
 
-from .encode import content_hash, decode_exact_coeffs, exact
+from .encode import content_hash, exact
 from .intervals import real_interval
+from .replay import CheckFailure, Replay, expect as _expect
+from .replay_regularity import REPLAY_REGULARITY
 from .scheme import SCHEMES_DIR, SchemeError, load_scheme
 
-__all__ = ["verify_file", "verify_paths", "CheckFailure"]
+__all__ = ["verify_file", "verify_paths", "CheckFailure", "Replay"]
 
 SCHEMA = "certify-certificate/1"
-
-
-class CheckFailure(Exception):
-    """A claim that does not replay; the message names the claim."""
-
-
-def decode_element(obj, F):
-    """An encoded exact number as an element of F (its M must divide F's M)."""
-    M, coeffs = decode_exact_coeffs(obj)
-    if M == 1:
-        return F(coeffs[0])
-    if F.M % M:
-        raise CheckFailure(f"an exact value lives in Q(zeta_{M}), not in Q(zeta_{F.M})")
-    step = F.M // M
-    total = F.zero
-    for k, c in enumerate(coeffs):
-        if c:
-            total = total + F(c) * F.zeta(step * k)
-    return total
-
-
-class Replay:
-    """State shared by the claim replays of one certificate (computed once, lazily)."""
-
-    def __init__(self, content, weights):
-        self.content = content
-        self.weights = weights
-        self.F = weights.field
-        self.N = weights.N
-        self._blocks = {}
-
-    def block(self, nu):
-        from .blocks import fourier_block
-        if nu not in self._blocks:
-            self._blocks[nu] = fourier_block(self.weights, nu)
-        return self._blocks[nu]
-
-    def fourier(self, family, nu):
-        """A_nu, B_nu, C_nu straight from (3.2)."""
-        F, N = self.F, self.N
-        return sum((w * F.zeta(F.M // N * (j - 1) * nu)
-                    for j, w in enumerate(self.weights.values[family], start=1)), F.zero)
-
-    def value(self, claim, label):
-        if label not in claim.get("values", {}):
-            raise CheckFailure(f"claim {claim['name']}: value {label} is missing")
-        return decode_element(claim["values"][label], self.F)
-
-
-def _expect(condition, message):
-    if not condition:
-        raise CheckFailure(message)
 
 
 # ------------------------------------------------------------------------ Table 3 (exact + intervals)
@@ -154,6 +104,7 @@ def replay_real(r, claim):
 REPLAY = {
     "1": replay_condition, "2": replay_condition, "3": replay_condition, "4": replay_condition,
     "symmetry": replay_symmetry, "real_weights": replay_real,
+    **REPLAY_REGULARITY,
 }
 
 
@@ -200,28 +151,33 @@ def verify_file(path, schemes_dir=None, log=None):
         _expect(len(recorded) == N and all(exact(w) == x for w, x in zip(weights.values[family], recorded)),
                 f"weights: recorded {family} differ from the scheme's exact weights")
     r = Replay(content, weights)
-    results = {}
     for claim in content["claims"]:
         rule = _replay_rule(claim["name"])
         _expect(rule is not None, f"claim {claim['name']}: no replay rule for this claim")
         result = rule(r, claim)
         _expect(result == claim["result"],
                 f"claim {claim['name']}: recorded result {claim['result']!r}, replay gives {result!r}")
-        results[claim["name"]] = result
+        r.results[claim["name"]] = result
         if log:
             log(f"  ok {claim['name']}: {claim['checks']} -> {result}")
-    _check_summary(content, results)
+    _check_summary(content, r)
     return content["summary"]
 
 
-def _check_summary(content, results):
-    s = content["summary"]
-    N = content["N"]
+def _check_summary(content, r):
+    s, N, results = content["summary"], content["N"], r.results
     for number in (1, 2, 3, 4):
         key = f"{number}.{'b' if N == 3 else 'a'}"
         _expect(key in results, f"claim {key} is missing")
         _expect(s["conditions"].get(key) == (results[key] is True), f"summary: condition {key} disagrees with its claim")
     _expect(s["symmetry"] == (results.get("symmetry") is True), "summary: symmetry disagrees with its claim")
+    for name in ("eigenvector", "condition_5a", "regularity"):
+        _expect(name in results, f"claim {name} is missing")
+    depth, leaves = r.cache.get("regularity_counts", (0, 0))
+    reg = s["regularity"]
+    _expect(reg["certified"] == (results["regularity"] is True) and reg["max_depth"] == depth
+            and reg["leaves"] == leaves and reg["checks"] == 24,
+            "summary: regularity disagrees with the replayed quadtrees")
 
 
 def verify_paths(paths, verbose=False, schemes_dir=None, out=sys.stdout):

@@ -6,10 +6,12 @@ Exit codes: 0 every requested valence certified (or every certificate verified),
 
 import argparse
 import multiprocessing
+import signal
 import sys
 import time
+from pathlib import Path
 
-from .archive import existing_matches, write_index
+from .archive import existing_matches, remove_stale_temporaries, write_index
 from .certificate import build_certificate, certificate_path, make_document, write_atomic
 from .scheme import SchemeError, available_schemes, load_scheme
 
@@ -125,6 +127,8 @@ def run(args):
                 tasks.append((scheme.path, N, args.max_depth, args.out))
     for note in notes:
         print(f"note: {note}", file=sys.stderr)
+    for scheme in schemes:
+        remove_stale_temporaries(Path(args.out) / scheme.name)
     if not tasks and not rows:
         raise UsageError("nothing to do: no requested valence is defined by the scheme")
     progress = Progress(len(tasks) + len(rows))
@@ -180,6 +184,10 @@ def _verify_parser():
     return p
 
 
+def _terminate(signum, frame):
+    raise KeyboardInterrupt
+
+
 def main(argv=None):
     argv = sys.argv[1:] if argv is None else argv
     try:
@@ -189,6 +197,7 @@ def main(argv=None):
         args = _parser().parse_args(argv)
         if args.jobs < 1 or args.max_depth < 0:
             raise UsageError("--jobs must be >= 1 and --max-depth >= 0")
+        signal.signal(signal.SIGTERM, _terminate)  # unwind, so temporary files are removed
         return run(args)
     except (SchemeError, UsageError) as exc:
         print(f"certify: error: {exc}", file=sys.stderr)

@@ -267,6 +267,10 @@ class CyclotomicNumber:
         """Rational coefficients c_0..c_{d-1} of the reduced form sum c_k zeta_M^k (as Fractions)."""
         return [Fraction(int(c.p), int(c.q)) for c in self.poly.coeffs()]
 
+    def integer_coefficients(self):
+        """(numerators, denominator): self = sum_k numerators[k] zeta_M^k / denominator, as Python ints."""
+        return [int(c) for c in self.poly.numer().coeffs()], int(self.poly.denom())
+
     def to_acb(self, prec=128):
         """A ball containing the exact value, computed at working precision prec (bits)."""
         powers = self.field._zeta_powers(prec)

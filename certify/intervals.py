@@ -14,6 +14,7 @@ True
 
 from contextlib import contextmanager
 from fractions import Fraction
+from functools import lru_cache
 from math import isqrt
 
 from mpmath import iv
@@ -114,6 +115,7 @@ def sqrt_lower(q, bits=64):
     return Fraction(r, 2 ** bits)
 
 
+@lru_cache(maxsize=1 << 14)
 def zeta_box(k, M, prec):
     """A Box containing exp(2 pi i k / M), from mpmath interval cos and sin at prec bits."""
     with _iv_precision(prec):
@@ -121,14 +123,36 @@ def zeta_box(k, M, prec):
         return Box(_iv_bounds(iv.cos(angle)), _iv_bounds(iv.sin(angle)))
 
 
+@lru_cache(maxsize=1 << 14)
+def _zeta_grid(k, M, prec):
+    """Integers (re_lo, re_hi, im_lo, im_hi) in units 2^-prec around exp(2 pi i k / M) (outward)."""
+    box = zeta_box(k, M, prec)
+    out = []
+    for lo, hi in (box.re, box.im):
+        lo, hi = lo * 2 ** prec, hi * 2 ** prec
+        out += [lo.numerator // lo.denominator, -((-hi.numerator) // hi.denominator)]
+    return tuple(out)
+
+
 def enclose(x, prec=128):
-    """A Box containing the exact complex value of a cyclotomic number x."""
+    """A Box containing the exact complex value of a cyclotomic number x.
+
+    x = sum_k n_k zeta_M^k / D with integers n_k, D; each zeta_M^k is enclosed on the grid
+    2^-prec (outward), and the sum is formed exactly in integers.
+    """
+    nums, D = x.integer_coefficients()
     M = x.field.M
-    total = Box.point(0)
-    for k, c in enumerate(x.coefficients()):
-        if c:
-            total = total + (Box.point(1) if k == 0 else zeta_box(k, M, prec)).scale(c)
-    return total
+    re_lo = re_hi = im_lo = im_hi = 0
+    for k, n in enumerate(nums):
+        if n == 0:
+            continue
+        a, b, c, d = _zeta_grid(k, M, prec)
+        if n > 0:
+            re_lo, re_hi, im_lo, im_hi = re_lo + n * a, re_hi + n * b, im_lo + n * c, im_hi + n * d
+        else:
+            re_lo, re_hi, im_lo, im_hi = re_lo + n * b, re_hi + n * a, im_lo + n * d, im_hi + n * c
+    scale = D << prec
+    return Box((Fraction(re_lo, scale), Fraction(re_hi, scale)), (Fraction(im_lo, scale), Fraction(im_hi, scale)))
 
 
 def real_interval(x):

@@ -89,13 +89,15 @@ def test_interrupted_run_is_completed_without_redoing(tmp_path):
     proc.wait()
     done = sorted(f.name for f in folder.glob("N*.json"))
     assert 2 <= len(done) < 10
-    assert not [f for f in folder.iterdir() if f.name.startswith(".")]  # no partial file
+    for f in done:                                       # every certificate present is complete
+        assert json.loads((folder / f).read_text())["certificate"]["N"] == int(f[1:4])
     mtimes = {f: os.stat(folder / f).st_mtime_ns for f in done}
     r = subprocess.run(args, capture_output=True, text=True)
     assert r.returncode == 0, r.stdout + r.stderr
     assert len(list(folder.glob("N*.json"))) == 10
     assert all(os.stat(folder / f).st_mtime_ns == t for f, t in mtimes.items())
     assert f"{len(done)} unchanged" in r.stdout
+    assert not [f for f in folder.iterdir() if f.name.startswith(".")]  # no partial file left
 
 
 def test_failing_valence_exits_1(tmp_path, capsys):
