@@ -19,6 +19,7 @@ It does not trust: any number, multiplicity, ball or tree written in the certifi
 """
 
 import json
+import multiprocessing
 import sys
 from fractions import Fraction
 from pathlib import Path
@@ -27,6 +28,7 @@ from .encode import content_hash, exact
 from .intervals import real_interval
 from .replay import CheckFailure, Replay, expect as _expect
 from .replay_regularity import REPLAY_REGULARITY
+from .replay_spectrum import REPLAY_SPECTRUM, check_spectrum_summary
 from .scheme import SCHEMES_DIR, SchemeError, load_scheme
 
 __all__ = ["verify_file", "verify_paths", "CheckFailure", "Replay"]
@@ -104,6 +106,7 @@ def replay_real(r, claim):
 REPLAY = {
     "1": replay_condition, "2": replay_condition, "3": replay_condition, "4": replay_condition,
     "symmetry": replay_symmetry, "real_weights": replay_real,
+    **REPLAY_SPECTRUM,
     **REPLAY_REGULARITY,
 }
 
@@ -171,6 +174,7 @@ def _check_summary(content, r):
         _expect(key in results, f"claim {key} is missing")
         _expect(s["conditions"].get(key) == (results[key] is True), f"summary: condition {key} disagrees with its claim")
     _expect(s["symmetry"] == (results.get("symmetry") is True), "summary: symmetry disagrees with its claim")
+    check_spectrum_summary(content, results)
     for name in ("eigenvector", "condition_5a", "regularity"):
         _expect(name in results, f"claim {name} is missing")
     depth, leaves = r.cache.get("regularity_counts", (0, 0))
@@ -180,27 +184,38 @@ def _check_summary(content, r):
             "summary: regularity disagrees with the replayed quadtrees")
 
 
-def verify_paths(paths, verbose=False, schemes_dir=None, out=sys.stdout):
+def _verify_one(task):
+    """(ok, lines) for one file: the result line first, then (verbose) one line per claim."""
+    path, schemes_dir, verbose = task
+    lines = []
+    try:
+        summary = verify_file(path, schemes_dir, lines.append if verbose else None)
+        status = "certified" if summary["certified"] else "replayed, NOT certified: " + summary["reason"]
+        return True, [f"OK   {path}: {status}"] + lines
+    except CheckFailure as exc:
+        return False, [f"FAIL {path}: {exc}"]
+    except (KeyError, TypeError, ValueError, IndexError, AttributeError) as exc:
+        return False, [f"FAIL {path}: malformed certificate ({type(exc).__name__}: {exc})"]
+
+
+def verify_paths(paths, verbose=False, schemes_dir=None, out=None, jobs=1):
     """Verify files and folders (recursively, NXXX.json); prints one line per file; exit code."""
+    out = out or sys.stdout
     files = []
     for p in map(Path, paths):
         files += sorted(p.rglob("N*.json")) if p.is_dir() else [p]
     if not files:
         print("certify verify: no certificate files found", file=sys.stderr)
         return 2
+    tasks = [(f, schemes_dir, verbose) for f in files]
+    if jobs > 1 and len(tasks) > 1:
+        with multiprocessing.get_context("fork").Pool(jobs) as pool:
+            results = pool.map(_verify_one, tasks, chunksize=1)
+    else:
+        results = map(_verify_one, tasks)
     bad = 0
-    for f in files:
-        lines = []
-        try:
-            summary = verify_file(f, schemes_dir, lines.append if verbose else None)
-            status = "certified" if summary["certified"] else "replayed, NOT certified: " + summary["reason"]
-            print(f"OK   {f}: {status}", file=out)
-        except CheckFailure as exc:
-            bad += 1
-            print(f"FAIL {f}: {exc}", file=out)
-        except (KeyError, TypeError, ValueError, IndexError) as exc:
-            bad += 1
-            print(f"FAIL {f}: malformed certificate ({type(exc).__name__}: {exc})", file=out)
+    for ok, lines in results:
+        bad += not ok
         for line in lines:
             print(line, file=out)
     print(f"{len(files) - bad} of {len(files)} certificates verified", file=out)

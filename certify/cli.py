@@ -158,7 +158,9 @@ def run(args):
 
 def run_verify(args):
     from .checker import verify_paths
-    return verify_paths(args.paths, verbose=args.verbose, schemes_dir=args.schemes)
+    if args.jobs < 1:
+        raise UsageError("--jobs must be >= 1")
+    return verify_paths(args.paths, verbose=args.verbose, schemes_dir=args.schemes, jobs=args.jobs)
 
 
 def _parser():
@@ -181,6 +183,7 @@ def _verify_parser():
     p.add_argument("paths", nargs="+", help="certificate files or folders")
     p.add_argument("-v", "--verbose", action="store_true", help="one line per claim")
     p.add_argument("--schemes", default=None, help="folder of scheme files (default: schemes/)")
+    p.add_argument("--jobs", type=int, default=1, help="certificates checked in parallel (default 1)")
     return p
 
 

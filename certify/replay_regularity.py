@@ -58,10 +58,34 @@ def replay_eigenvector(r, claim):
     if len(recorded) != 42:
         _fail("claim eigenvector: recorded eigenvector does not have 42 entries")
     for i, (x, obj) in enumerate(zip(eig.values, recorded), start=1):
-        (re_lo, re_hi), (im_lo, im_hi) = decode_cball(obj)
-        box = enclose(x, 256)
-        if not (re_lo <= box.re[0] and box.re[1] <= re_hi and im_lo <= box.im[0] and box.im[1] <= im_hi):
+        if not _ball_contains(x, decode_cball(obj)):
             _fail(f"claim eigenvector: recorded ball of v_{i} does not contain the exact eigenvector")
+    return True
+
+
+def _ball_contains(x, bounds):
+    """The exact complex number x lies in the recorded rectangle ((re_lo, re_hi), (im_lo, im_hi)).
+
+    A component of radius 0 is compared exactly in Q(zeta_M) (Re x = q iff x + conj x = 2q;
+    Im x = q iff x = conj x for q = 0, else (x - conj x)^2 = -4 q^2 with the sign of q);
+    otherwise an enclosure of x, sharpened until it fits or the precision cap is reached,
+    must lie inside the interval.
+    """
+    d = x - x.conj()
+    for (lo, hi), part in zip(bounds, ("re", "im")):
+        if lo == hi and part == "re" and x + x.conj() != 2 * lo:
+            return False
+        if lo == hi and part == "im" and (d != 0 if lo == 0 else d * d != -4 * lo * lo):
+            return False
+        for prec in _PRECS:
+            box = enclose(x, prec)
+            low, high = box.re if part == "re" else box.im
+            if lo == hi and lo != 0 and (low > 0) == (lo > 0) and (high < 0) == (lo < 0):
+                break                                    # the sign of the exact Im x
+            if lo == hi and lo == 0 or lo <= low and high <= hi:
+                break
+        else:
+            return False
     return True
 
 
