@@ -146,8 +146,7 @@ def run(args):
             rows.append((name, N, summary))
             progress.step(name, N, summary, seconds, cached)
     wall = time.perf_counter() - t0
-    for scheme in schemes:
-        write_index(args.out, scheme.name)
+    write_index(args.out, [scheme.name for scheme in schemes])
     rows.sort(key=lambda r: (r[0], r[1]))
     print(format_table(rows))
     ok = sum(1 for r in rows if r[2]["certified"])
