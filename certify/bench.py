@@ -1,4 +1,4 @@
-"""Benchmark of the regularity check (Section 5.3): ``python -m certify.bench [--runs R] [--quick]``.
+"""Benchmarks: ``python -m certify.bench [--runs R] [--quick] [--pipeline]``.
 
 Prints
 
@@ -8,19 +8,28 @@ Prints
    then runs :func:`certify.regularity.check_regularity`), and the median of the summed
    in-task seconds of the regularity part alone;
 2. the time per valence at N = 50 for each scheme (median of R runs; model and regularity);
-3. leaves, maximal depth, certified and seconds at N = 10, 20, 50, 100 for each scheme.
+3. leaves, maximal depth, certified and seconds at N = 10, 20, 50, 100 for each scheme;
+4. with ``--pipeline``: the model (weights, all Fourier blocks, Table 3) for N = 3..50 per
+   scheme; the whole main job ``certify --scheme all --N 3..50 --force`` and ``certify verify``
+   of its output, with 1 and 2 jobs (medians of R runs).
 
 Timings only; nothing here decides a result.  Not collected by pytest.
 """
 
 import argparse
+import contextlib
+import io
 import multiprocessing as mp
 import os
 import statistics
+import tempfile
 import time
 from functools import lru_cache
 
-from .blocks import fourier_block
+from .blocks import fourier_block, fourier_blocks
+from .checker import verify_paths
+from .cli import main as certify_main
+from .conditions import table3
 from .regularity import check_regularity
 from .scheme import load_scheme
 
@@ -75,12 +84,42 @@ def sweep(processes, runs, max_depth=10):
     return out
 
 
+def _timed(fn, runs):
+    times = []
+    for _ in range(runs):
+        t0 = time.perf_counter()
+        fn()
+        times.append(time.perf_counter() - t0)
+    return statistics.median(times)
+
+
+def pipeline(runs):
+    """Section 4 of the report: model, main job and checker."""
+    print("\n4. model: weights, the N Fourier blocks and Table 3 for N = 3..50 (median)")
+    for name in SCHEMES:
+        def model():
+            for N in VALENCES:
+                w = load_scheme(name).weights(N)
+                fourier_blocks(w)
+                table3(w)
+        print(f"  {name:14s} {_timed(model, runs):6.2f} s")
+    print("\n   main job `certify --scheme all --N 3..50 --force` and `certify verify` of its output (median)")
+    with tempfile.TemporaryDirectory() as out:
+        for jobs in (1, 2):
+            argv = ["--scheme", "all", "--N", "3..50", "--force", "--out", out, "--jobs", str(jobs)]
+            with contextlib.redirect_stdout(io.StringIO()), contextlib.redirect_stderr(io.StringIO()):
+                produce = _timed(lambda: certify_main(argv), runs)
+                check = _timed(lambda: verify_paths([out], out=io.StringIO(), jobs=jobs), runs)
+            print(f"  --jobs {jobs}: produce 142 certificates {produce:6.2f} s, verify them {check:6.2f} s")
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(prog="python -m certify.bench", description=__doc__.splitlines()[0])
     ap.add_argument("--runs", type=int, default=5, help="runs per configuration (median reported)")
     ap.add_argument("--max-depth", type=int, default=10)
     ap.add_argument("--processes", type=int, nargs="+", default=[1, 2])
     ap.add_argument("--quick", action="store_true", help="3 runs, skip N = 100")
+    ap.add_argument("--pipeline", action="store_true", help="also time the model, the main job and the checker")
     args = ap.parse_args(argv)
     runs = 3 if args.quick else args.runs
     print(f"certify.bench: {os.cpu_count()} CPUs, {runs} runs per figure, max_depth {args.max_depth}")
@@ -117,6 +156,8 @@ def main(argv=None):
             cells.append(f"{t[4]:6d} lv d{t[5]:<2d}{'ok' if t[6] else 'NO':>3s} "
                          f"{statistics.median(x[3] for x in times):7.3f} s")
         print(f"  {name:14s} " + " ".join(f"{c:>26s}" for c in cells))
+    if args.pipeline:
+        pipeline(runs)
 
 
 if __name__ == "__main__":

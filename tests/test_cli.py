@@ -104,3 +104,31 @@ def test_failing_valence_exits_1(tmp_path, capsys):
     path = write_variant(tmp_path, "novara-romani", [(r'"1" = "1/2 \+ 1/\(4\*N\)"', '"1" = "1/2 + 1/(4*N) + 2^-60"')])
     assert main(["--scheme", str(path), "--N", "5", "--out", str(tmp_path / "o")]) == 1
     assert "not certified" in capsys.readouterr().out
+
+
+NR_BETA = r'"1" = "81/256", "2" = "81/256", "3" = "\(N-38\)/\(512\*\(N-2\)\)", "N" = "\(N-38\)/\(512\*\(N-2\)\)"'
+
+
+@pytest.mark.parametrize("edits, valences, reason", [
+    # Fig. 3's sigma = 13/2^10 (betas adjusted so that B_0 + C_0 = 13/16): an eigenvalue above 1/4
+    ([(r'gamma = \{ default = "0", "1" = "81/256", "2" = "-9/256", "N" = "-9/256" \}',
+       'gamma = { default = "0", "1" = "387/1024", "2" = "-13/2048", "N" = "-13/2048" }'),
+      (r'"1" = "81/256", "2" = "81/256"', '"1" = "263/1024", "2" = "263/1024"')], "5,7", "1/4"),
+    # lambda no longer exactly 1/2 (A_1 = A_{N-1} = 5/8 + 2^-60, A_0 unchanged)
+    ([(r'alpha = \{ default = "cos\(2\*pi\*\(j-1\)/N\)/\(4\*N\)", "1" = "1/2 \+ 1/\(4\*N\)" \}',
+       'alpha = { default = "cos(2*pi*(j-1)/N)/(4*N) + 2^-60*cos(2*pi*(j-1)/N)", '
+       '"1" = "1/2 + 1/(4*N) + 2^-60" }')], "5", "1/2"),
+    # the eigenvector moves (B_0 unchanged): Condition 5.a fails, spectrum still proven
+    ([(NR_BETA, '"1" = "81/256 - 1/10", "2" = "81/256 - 1/10", "3" = "(N-38)/(512*(N-2)) + 1/10", '
+                '"N" = "(N-38)/(512*(N-2)) + 1/10"')], "5,7", "Condition 5.a"),
+])
+def test_negative_controls_are_not_certified(tmp_path, capsys, edits, valences, reason):
+    path = write_variant(tmp_path, "novara-romani", edits)
+    out = tmp_path / "o"
+    assert main(["--scheme", str(path), "--N", valences, "--out", str(out)]) == 1
+    table = capsys.readouterr().out
+    rows = [line for line in table.splitlines() if line.startswith("variant")]
+    assert rows and all("not certified" in row and reason in row for row in rows), table
+    for f in (out / "variant").glob("N*.json"):
+        s = json.loads(f.read_text())["certificate"]["summary"]
+        assert s["certified"] is False and reason in s["reason"]
