@@ -1,4 +1,4 @@
-"""Benchmarks: ``python -m certify.bench [--runs R] [--quick] [--pipeline]``.
+"""Benchmarks: ``python -m certify.bench [--runs R] [--quick]`` and ``python -m certify.bench --pipeline``.
 
 Prints
 
@@ -9,7 +9,7 @@ Prints
    in-task seconds of the regularity part alone;
 2. the time per valence at N = 50 for each scheme (median of R runs; model and regularity);
 3. leaves, maximal depth, certified and seconds at N = 10, 20, 50, 100 for each scheme;
-4. with ``--pipeline``: the model (weights, all Fourier blocks, Table 3) for N = 3..50 per
+4. with ``--pipeline`` (instead of 1-3): the model (weights, all Fourier blocks, Table 3) for N = 3..50 per
    scheme; the whole main job ``certify --scheme all --N 3..50 --force`` and ``certify verify``
    of its output, with 1 and 2 jobs (medians of R runs).
 
@@ -19,7 +19,6 @@ Timings only; nothing here decides a result.  Not collected by pytest.
 import argparse
 import contextlib
 import io
-import multiprocessing as mp
 import os
 import statistics
 import tempfile
@@ -30,6 +29,7 @@ from .blocks import fourier_block, fourier_blocks
 from .checker import verify_paths
 from .cli import main as certify_main
 from .conditions import table3
+from .parallel import process_pool
 from .regularity import check_regularity
 from .scheme import load_scheme
 
@@ -74,8 +74,7 @@ def sweep(processes, runs, max_depth=10):
             results = [run_one(t) for t in tasks]
             out.append((time.perf_counter() - t0, sum(r[3] for r in results), sum(r[2] for r in results), results))
         return out
-    ctx = mp.get_context("fork")
-    with ctx.Pool(processes) as pool:
+    with process_pool(processes) as pool:
         pool.map(run_one, tasks[:processes], chunksize=1)          # warm the workers
         for _ in range(runs):
             t0 = time.perf_counter()
@@ -100,7 +99,7 @@ def pipeline(runs):
         def model():
             for N in VALENCES:
                 w = load_scheme(name).weights(N)
-                fourier_blocks(w)
+                list(fourier_blocks(w))
                 table3(w)
         print(f"  {name:14s} {_timed(model, runs):6.2f} s")
     print("\n   main job `certify --scheme all --N 3..50 --force` and `certify verify` of its output (median)")
@@ -119,10 +118,13 @@ def main(argv=None):
     ap.add_argument("--max-depth", type=int, default=10)
     ap.add_argument("--processes", type=int, nargs="+", default=[1, 2])
     ap.add_argument("--quick", action="store_true", help="3 runs, skip N = 100")
-    ap.add_argument("--pipeline", action="store_true", help="also time the model, the main job and the checker")
+    ap.add_argument("--pipeline", action="store_true", help="time the model, the main job and the checker instead")
     args = ap.parse_args(argv)
     runs = 3 if args.quick else args.runs
     print(f"certify.bench: {os.cpu_count()} CPUs, {runs} runs per figure, max_depth {args.max_depth}")
+    if args.pipeline:
+        pipeline(runs)
+        return
 
     print("\n1. regularity for all 141 valences (3 schemes x N in 3, 5..50)")
     for p in args.processes:
@@ -156,8 +158,6 @@ def main(argv=None):
             cells.append(f"{t[4]:6d} lv d{t[5]:<2d}{'ok' if t[6] else 'NO':>3s} "
                          f"{statistics.median(x[3] for x in times):7.3f} s")
         print(f"  {name:14s} " + " ".join(f"{c:>26s}" for c in cells))
-    if args.pipeline:
-        pipeline(runs)
 
 
 if __name__ == "__main__":

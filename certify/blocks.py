@@ -24,7 +24,7 @@ from flint import acb_mat, ctx
 
 from .topology import CENTRE, INDEX, POINTS, stencil
 
-__all__ = ["Block", "fourier_block", "fourier_blocks", "full_matrix", "SIZE"]
+__all__ = ["Block", "FourierBlocks", "fourier_block", "fourier_blocks", "full_matrix", "SIZE"]
 
 SIZE = len(POINTS) + 1  # 43
 
@@ -93,10 +93,31 @@ def fourier_block(weights, nu, stencils=None):
     return Block(N, nu, F, tuple(rows))
 
 
+class FourierBlocks:
+    """The blocks S-hat_0 .. S-hat_{N-1} as a sequence, each built on first use and kept."""
+
+    def __init__(self, weights):
+        self.weights = weights
+        self._stencils = _sector_stencils(weights)
+        self._blocks = {}
+
+    def __len__(self):
+        return self.weights.N
+
+    def __getitem__(self, nu):
+        if not 0 <= nu < self.weights.N:
+            raise IndexError(nu)
+        if nu not in self._blocks:
+            self._blocks[nu] = fourier_block(self.weights, nu, self._stencils)
+        return self._blocks[nu]
+
+    def __iter__(self):
+        return (self[nu] for nu in range(len(self)))
+
+
 def fourier_blocks(weights):
-    """All blocks S-hat_0 .. S-hat_{N-1}."""
-    stencils = _sector_stencils(weights)
-    return [fourier_block(weights, nu, stencils) for nu in range(weights.N)]
+    """All blocks S-hat_0 .. S-hat_{N-1} (a :class:`FourierBlocks`: built lazily, on first use)."""
+    return FourierBlocks(weights)
 
 
 def full_matrix(weights):

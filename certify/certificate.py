@@ -67,7 +67,7 @@ def build_certificate(scheme, N, max_depth=10):
     timings["table3"] = time.perf_counter() - t0
 
     t0 = time.perf_counter()
-    spectrum = analyse_spectrum(weights, blocks)
+    spectrum = analyse_spectrum(weights, blocks, condition4=conditions[3])
     timings["spectrum"] = time.perf_counter() - t0
 
     t0 = time.perf_counter()
@@ -156,18 +156,18 @@ def read_certificate(path):
     """Load a certificate file and check its envelope and content hash; raises CertificateError."""
     path = Path(path)
     try:
-        text = path.read_text()
+        raw = path.read_bytes()
     except OSError as exc:
         raise CertificateError(f"{path}: cannot read ({exc.strerror or exc})") from None
     try:
-        doc = json.loads(text)
-    except json.JSONDecodeError as exc:
-        raise CertificateError(f"{path}: not a JSON file (truncated?): {exc.msg} at line {exc.lineno}") from None
+        doc = json.loads(raw.decode("utf-8"))
+    except (json.JSONDecodeError, UnicodeDecodeError) as exc:
+        raise CertificateError(f"{path}: not a JSON file (truncated or corrupted): {exc}") from None
     if not isinstance(doc, dict) or not isinstance(doc.get("certificate"), dict):
         raise CertificateError(f"{path}: not a certify certificate (no 'certificate' object)")
     content = doc["certificate"]
     if content.get("schema") != SCHEMA:
         raise CertificateError(f"{path}: unknown schema {content.get('schema')!r} (expected {SCHEMA})")
     if doc.get("content_sha256") != content_hash(content):
-        raise CertificateError(f"{path}: content_sha256 does not match the content (edited or corrupted)")
+        raise CertificateError(f"{path}: content_sha256 does not match the content (the file was edited or corrupted)")
     return doc

@@ -19,22 +19,20 @@ It does not trust: any number, multiplicity, ball or tree written in the certifi
 """
 
 import json
-import multiprocessing
 import sys
 from fractions import Fraction
 from pathlib import Path
 
-from .encode import content_hash, exact
+from .certificate import CertificateError, read_certificate
+from .encode import exact
 from .intervals import real_interval
 from .replay import CheckFailure, Replay, expect as _expect
 from .replay_regularity import REPLAY_REGULARITY
 from .replay_spectrum import REPLAY_SPECTRUM, check_spectrum_summary
+from .parallel import process_pool
 from .scheme import SCHEMES_DIR, SchemeError, load_scheme
 
 __all__ = ["verify_file", "verify_paths", "CheckFailure", "Replay"]
-
-SCHEMA = "certify-certificate/1"
-
 
 # ------------------------------------------------------------------------ Table 3 (exact + intervals)
 
@@ -119,19 +117,11 @@ def _replay_rule(name):
 
 
 def _load(path):
+    """The content of a certificate whose envelope (JSON, schema, content hash) is intact."""
     try:
-        doc = json.loads(Path(path).read_text())
-    except OSError as exc:
-        raise CheckFailure(f"cannot read ({exc.strerror or exc})") from None
-    except (json.JSONDecodeError, UnicodeDecodeError) as exc:
-        raise CheckFailure(f"not a JSON file (truncated or corrupted): {exc}") from None
-    if not isinstance(doc, dict) or not isinstance(doc.get("certificate"), dict):
-        raise CheckFailure("not a certify certificate (no 'certificate' object)")
-    content = doc["certificate"]
-    _expect(content.get("schema") == SCHEMA, f"unknown schema {content.get('schema')!r}")
-    _expect(doc.get("content_sha256") == content_hash(content),
-            "content_sha256 does not match the content (the file was edited or corrupted)")
-    return content
+        return read_certificate(path)["certificate"]
+    except CertificateError as exc:
+        raise CheckFailure(str(exc).split(": ", 1)[-1]) from None
 
 
 def verify_file(path, schemes_dir=None, log=None):
@@ -209,7 +199,7 @@ def verify_paths(paths, verbose=False, schemes_dir=None, out=None, jobs=1):
         return 2
     tasks = [(f, schemes_dir, verbose) for f in files]
     if jobs > 1 and len(tasks) > 1:
-        with multiprocessing.get_context("fork").Pool(jobs) as pool:
+        with process_pool(jobs) as pool:
             results = pool.map(_verify_one, tasks, chunksize=1)
     else:
         results = map(_verify_one, tasks)

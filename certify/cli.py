@@ -5,7 +5,6 @@ Exit codes: 0 every requested valence certified (or every certificate verified),
 """
 
 import argparse
-import multiprocessing
 import signal
 import sys
 import time
@@ -13,6 +12,7 @@ from pathlib import Path
 
 from .archive import existing_matches, remove_stale_temporaries, write_index
 from .certificate import build_certificate, certificate_path, make_document, write_atomic
+from .parallel import process_pool
 from .scheme import SchemeError, available_schemes, load_scheme
 
 __all__ = ["main", "parse_valences"]
@@ -48,9 +48,12 @@ def parse_valences(text):
     return sorted(out)
 
 
+_LOADED = {}  # scheme path -> Scheme, filled before the workers fork (they inherit its weights)
+
+
 def _work(task):
     path, N, max_depth, out_dir = task
-    scheme = load_scheme(path)
+    scheme = _LOADED.get(path) or load_scheme(path)
     t0 = time.perf_counter()
     content, timings = build_certificate(scheme, N, max_depth)
     timings["total"] = time.perf_counter() - t0
@@ -61,9 +64,9 @@ def _work(task):
 class Progress:
     """A progress bar on a terminal, plain lines otherwise (on stderr)."""
 
-    def __init__(self, total, stream=sys.stderr):
-        self.total, self.done, self.stream = total, 0, stream
-        self.tty = stream.isatty()
+    def __init__(self, total, stream=None):
+        self.total, self.done, self.stream = total, 0, stream or sys.stderr
+        self.tty = self.stream.isatty()
 
     def step(self, name, N, summary, seconds, cached):
         self.done += 1
@@ -109,6 +112,7 @@ def run(args):
     valences = parse_valences(args.N)
     names = available_schemes() if args.scheme == "all" else [args.scheme]
     schemes = [load_scheme(n) for n in names]
+    _LOADED.update((scheme.path, scheme) for scheme in schemes)
     tasks, rows, notes = [], [], []
     for scheme in schemes:
         for N in valences:
@@ -118,13 +122,14 @@ def run(args):
             if not scheme.defines(N):
                 notes.append(f"{scheme.name}: no weights for N = {N}; skipped")
                 continue
-            scheme.weights(N)  # fail fast on a bad weight, before any file is written
+            degree = scheme.weights(N).field.degree  # fail fast on a bad weight, before any file is written
             path = certificate_path(args.out, scheme.name, N)
             cached = None if args.force else existing_matches(path, scheme, N, args.max_depth)
             if cached is not None:
                 rows.append((scheme.name, N, cached))
             else:
-                tasks.append((scheme.path, N, args.max_depth, args.out))
+                tasks.append((degree * N, (scheme.path, N, args.max_depth, args.out)))
+    tasks = [task for _, task in sorted(tasks, key=lambda t: -t[0])]  # costly valences first: balanced jobs
     for note in notes:
         print(f"note: {note}", file=sys.stderr)
     for scheme in schemes:
@@ -136,7 +141,7 @@ def run(args):
         progress.step(name, N, summary, 0.0, True)
     t0 = time.perf_counter()
     if args.jobs > 1 and len(tasks) > 1:
-        with multiprocessing.get_context("fork").Pool(args.jobs) as pool:
+        with process_pool(args.jobs) as pool:
             for name, N, summary, seconds, cached in pool.imap_unordered(_work, tasks):
                 rows.append((name, N, summary))
                 progress.step(name, N, summary, seconds, cached)

@@ -47,7 +47,8 @@ def exact(x):
         return rational(x.to_fraction())
     mid = x.to_acb(64).mid()
     approx = f"{mid.real.str(12, radius=False)} + {mid.imag.str(12, radius=False)}i"
-    return {"M": x.field.M, "coeffs": [rational(c) for c in x.coefficients()], "approx": approx}
+    # str of an fmpq is the same text as str of the equal Fraction ("p/q" or "p"), only faster
+    return {"M": x.field.M, "coeffs": [str(c) for c in x.poly.coeffs()], "approx": approx}
 
 
 def _dyadic(value):

@@ -163,7 +163,7 @@ class CyclotomicNumber:
         other = self._coerce(other)
         if other is NotImplemented:
             return other
-        if other.poly.degree() <= 0:
+        if other.poly.degree() <= 0 or self.poly.degree() <= 0:   # a rational factor: no reduction
             return CyclotomicNumber(self.field, self.poly * other.poly)
         return CyclotomicNumber(self.field, (self.poly * other.poly) % self.field.modulus)
 
@@ -228,6 +228,10 @@ class CyclotomicNumber:
 
     def is_real(self):
         return self.conj() == self
+
+    def is_imaginary(self):
+        """True if the element is purely imaginary (conj(x) = -x; zero counts), exactly."""
+        return self.conj() == -self
 
     def is_rational(self):
         return self.poly.degree() <= 0

@@ -7,7 +7,7 @@
 from fractions import Fraction
 from math import gcd
 
-__all__ = ["lcm", "prime_factors", "squarefree_split", "sqrt_conductor", "sqrt_up_to_sign"]
+__all__ = ["lcm", "is_prime", "prime_factors", "squarefree_split", "sqrt_conductor", "sqrt_up_to_sign"]
 
 
 def lcm(*values):
@@ -16,6 +16,38 @@ def lcm(*values):
     for v in values:
         out = out * v // gcd(out, v)
     return out
+
+
+MILLER_RABIN_BASES = (2, 3, 5, 7, 11, 13, 17, 19, 23, 29, 31, 37)
+MILLER_RABIN_LIMIT = 3317044064679887385961981   # bases up to 37 decide primality below this
+
+
+def is_prime(n):
+    """Deterministic Miller-Rabin with the prime bases up to 37: a proof of primality for
+    n < 3.3 * 10^24; larger n are reported as not (provably) prime.
+
+    >>> [q for q in range(30) if is_prime(q)], is_prime(2**61 - 1), is_prime(2**61 + 1)
+    ([2, 3, 5, 7, 11, 13, 17, 19, 23, 29], True, False)
+    """
+    if n < 2 or n >= MILLER_RABIN_LIMIT:
+        return False
+    for q in MILLER_RABIN_BASES:
+        if n % q == 0:
+            return n == q
+    d, s = n - 1, 0
+    while d % 2 == 0:
+        d, s = d // 2, s + 1
+    for a in MILLER_RABIN_BASES:
+        x = pow(a, d, n)
+        if x in (1, n - 1):
+            continue
+        for _ in range(s - 1):
+            x = x * x % n
+            if x == n - 1:
+                break
+        else:
+            return False
+    return True
 
 
 def prime_factors(n):

@@ -1,6 +1,6 @@
 """The state a claim replay works on, and the failure it raises (see :mod:`certify.checker`)."""
 
-from .blocks import fourier_block
+from .blocks import fourier_blocks
 from .encode import decode_exact_coeffs
 
 __all__ = ["CheckFailure", "Replay", "decode_element", "expect"]
@@ -33,13 +33,12 @@ class Replay:
         self.weights = weights
         self.F = weights.field
         self.N = weights.N
-        self._blocks = {}
+        self._blocks = fourier_blocks(weights)
         self.cache = {}      # values shared between replays (e.g. the exact eigenvector)
         self.results = {}    # replayed result of each claim so far, by name
 
     def block(self, nu):
-        if nu not in self._blocks:
-            self._blocks[nu] = fourier_block(self.weights, nu)
+        """The exact block S-hat_nu, recomputed from the weights (once)."""
         return self._blocks[nu]
 
     def fourier(self, family, nu):

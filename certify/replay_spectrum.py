@@ -61,6 +61,7 @@ from math import ceil, floor, gcd, isqrt
 
 from .encode import canonical_json
 from .intervals import zeta_box
+from .numtheory import is_prime
 from .replay import CheckFailure
 from .spectrum import poly_deriv, poly_divmod, poly_eval, poly_gcd, poly_mul
 from .topology import POINTS
@@ -143,35 +144,12 @@ def _sign(v, name):
 
 
 # ------------------------------------------------------------------------ modular certificates (pure Python)
-def _is_prime(n):
-    """Deterministic Miller-Rabin with the prime bases up to 37: a proof for n < 3.3e24."""
-    bases = (2, 3, 5, 7, 11, 13, 17, 19, 23, 29, 31, 37)
-    if n < 2 or n >= 3317044064679887385961981:
-        return False
-    if n in bases or any(n % q == 0 for q in bases):
-        return n in bases
-    d, s = n - 1, 0
-    while d % 2 == 0:
-        d, s = d // 2, s + 1
-    for a in bases:
-        x = pow(a, d, n)
-        if x in (1, n - 1):
-            continue
-        for _ in range(s - 1):
-            x = x * x % n
-            if x == n - 1:
-                break
-        else:
-            return False
-    return True
-
-
 class _Modular:
     """phi: Q(zeta_M) -> F_p, zeta_M -> w (on elements whose denominators are prime to p)."""
 
     def __init__(self, p, w, M):
         primes = [q for q in range(2, M + 1) if M % q == 0 and all(q % t for t in range(2, q))]
-        self.valid = (isinstance(p, int) and isinstance(w, int) and _is_prime(p) and p % M == 1
+        self.valid = (isinstance(p, int) and isinstance(w, int) and is_prime(p) and p % M == 1
                       and pow(w, M, p) == 1 and all(pow(w, M // q, p) != 1 for q in primes))
         self.p, self.powers = p, [pow(w, k, p) for k in range(M)] if self.valid else []
 

@@ -79,6 +79,7 @@ class Scheme:
         self.reference = data.get("reference", "")
         self._valence = {}
         self._general = None
+        self._weights = {}
         for key, table in data["valence"].items():
             parsed = self._parse_valence(key, table)
             if key == "general":
@@ -192,7 +193,15 @@ class Scheme:
         return out
 
     def weights(self, N):
-        """Exact weights at valence N, in the smallest Q(zeta_M) with N | M that holds them all."""
+        """Exact weights at valence N, in the smallest Q(zeta_M) with N | M that holds them all.
+
+        Computed once per N and kept (weights are never modified).
+        """
+        if N not in self._weights:
+            self._weights[N] = self._evaluate(N)
+        return self._weights[N]
+
+    def _evaluate(self, N):
         trees = self.trees(N)
         where, table = self._table(N)
         M = N

@@ -60,6 +60,7 @@ from flint import acb, acb_poly, arb, ctx, fmpq, fmpz, nmod_poly
 
 from .conditions import Claim, condition_name, reality_claim, table3
 from .encode import ball, cball, exact
+from .numtheory import is_prime
 from .topology import POINTS
 
 __all__ = ["analyse_spectrum", "block_spectrum", "SpectrumResult", "BlockSpectrum", "ExactRoot",
@@ -233,30 +234,6 @@ def squarefree_decomposition(f):
 # ------------------------------------------------------------------------------------------
 # Modular certificates of squarefreeness and coprimality
 # ------------------------------------------------------------------------------------------
-def _miller_rabin_64(n):
-    """Deterministic Miller-Rabin, a proof of primality for n < 3.3 * 10^24 (bases 2..37)."""
-    if n < 2:
-        return False
-    bases = (2, 3, 5, 7, 11, 13, 17, 19, 23, 29, 31, 37)
-    for q in bases:
-        if n % q == 0:
-            return n == q
-    d, s = n - 1, 0
-    while d % 2 == 0:
-        d, s = d // 2, s + 1
-    for a in bases:
-        x = pow(a, d, n)
-        if x in (1, n - 1):
-            continue
-        for _ in range(s - 1):
-            x = x * x % n
-            if x == n - 1:
-                break
-        else:
-            return False
-    return True
-
-
 @lru_cache(maxsize=None)
 def modular_image(M):
     """(p, w): a prime p = 1 mod M (p > 2^62, proven prime by flint and by a deterministic Miller-Rabin) and a
@@ -265,7 +242,7 @@ def modular_image(M):
     zeta_M -> w extends to a ring homomorphism phi from the elements of Q(zeta_M) whose
     coefficients have denominators prime to p onto F_p (Phi_M(w) = 0 mod p)."""
     k = (2 ** 62) // M + 1
-    while not (fmpz(k * M + 1).is_prime() and _miller_rabin_64(k * M + 1)):
+    while not (fmpz(k * M + 1).is_prime() and is_prime(k * M + 1)):
         k += 1
     p = k * M + 1
     primes = [q for q in range(2, M + 1) if M % q == 0 and all(q % r for r in range(2, q))]
@@ -1148,7 +1125,7 @@ def _tri(ok, undecided):
     return True
 
 
-def analyse_spectrum(weights, blocks, max_prec=2048):
+def analyse_spectrum(weights, blocks, max_prec=2048, condition4=None):
     """The spectral conditions of Sections 5.1-5.2 (5.4 for N = 3) for S^[N], proven.
 
     ``blocks`` are the exact blocks S-hat_0..S-hat_{N-1} (:func:`certify.blocks.fourier_blocks`).
@@ -1172,6 +1149,8 @@ def analyse_spectrum(weights, blocks, max_prec=2048):
     - ``condition4_vs_spectrum``: Condition 4.a/4.b (:func:`certify.conditions.table3`) beside the
       per-nu eigenvalue bound it is meant to imply.
 
+    ``condition4`` is the Condition 4 claim of :func:`certify.conditions.table3` if the caller
+    has it already (it is computed here otherwise).
     A result is True (proven), False (refuted, proven) or "inconclusive" (precision cap reached).
     """
     N, F = weights.N, weights.field
@@ -1314,7 +1293,7 @@ def analyse_spectrum(weights, blocks, max_prec=2048):
                                               "pieces": v["pieces"]} for k, v in jordan.items()},
                                "semisimple": semisimple}))
     # Condition 4 beside the per-nu bound
-    c4 = table3(weights)[3]
+    c4 = condition4 if condition4 is not None else table3(weights)[3]
     per_nu = {}
     for s in spectra:
         k3 = next((k for k, p in enumerate(s.pieces) if 2 in p), None)

@@ -49,6 +49,18 @@ def test_malformed_scheme_exit_2_names_file_and_weight(tmp_path):
     assert not out.exists()  # failed before any file was written
 
 
+@pytest.mark.parametrize("edit, message", [
+    ((r'^alpha = \["7/12", "-1/24", "-1/24"\]', 'alpha = ["7/12", "-1/24"]'), "alpha has 2 weights, valence 3 needs 3"),
+    ((r'"1" = "81/256", "2" = "81/256"', '"1" = "81/256", "2" = "81/256 + delta"'), "beta[2]: unknown name 'delta'"),
+])
+def test_malformed_scheme_variants_exit_2(tmp_path, edit, message):
+    path = write_variant(tmp_path, "novara-romani", [edit])
+    r = run_cli("--scheme", str(path), "--N", "3..6", "--out", str(tmp_path / "o"))
+    assert r.returncode == 2 and "Traceback" not in r.stderr
+    line = r.stderr.strip().splitlines()[-1]
+    assert str(path) in line and message in line and not (tmp_path / "o").exists()
+
+
 def test_code_in_scheme_is_rejected(tmp_path):
     path = write_variant(tmp_path, "novara-romani", [(r'"2" = "81/256", "3"', '"2" = "__import__(\'os\').getcwd()", "3"')])
     r = run_cli("--scheme", str(path), "--N", "5", "--out", str(tmp_path / "o"))

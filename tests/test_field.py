@@ -36,6 +36,9 @@ def test_cos_known_values():
     assert F.sin_turns(Fraction(1, 4)) == F.one
     assert F.cos_turns(Fraction(1, 5)).is_real()
     assert not F.zeta(1).is_real()
+    i = F.zeta(5)                                                 # zeta_20^5 = i
+    assert i.is_imaginary() and (i * s5).is_imaginary() and not i.is_real()
+    assert not (F.one + i).is_imaginary() and not F.one.is_imaginary()
 
 
 @pytest.mark.parametrize("q", [2, 3, 5, 6, 7, Fraction(3, 4), Fraction(8, 3), 12, 15, -3, Fraction(-1, 2)])

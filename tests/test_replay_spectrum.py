@@ -14,6 +14,7 @@ from certify.blocks import fourier_block, fourier_blocks
 from certify.certificate import _claim_json
 from certify.replay import CheckFailure, Replay
 from certify.field import CyclotomicNumber, field
+from certify.numtheory import is_prime
 from certify.scheme import load_scheme
 from certify.spectrum import analyse_spectrum, charpoly
 
@@ -123,9 +124,9 @@ def test_charpoly_matches_the_producers():
 
 
 def test_miller_rabin_and_modular_image():
-    assert all(rs._is_prime(p) for p in (2, 3, 37, 41, 2 ** 61 - 1, 4611686018427388081))
+    assert all(is_prime(p) for p in (2, 3, 37, 41, 2 ** 61 - 1, 4611686018427388081))
     # Carmichael numbers and strong pseudoprimes to several small bases
-    assert not any(rs._is_prime(n) for n in (1, 561, 3215031751, 2152302898747, 3474749660383, 341550071728321))
+    assert not any(is_prime(n) for n in (1, 561, 3215031751, 2152302898747, 3474749660383, 341550071728321))
     content, w = genuine("novara-romani", 5)
     mi = content["spectrum"]["modular_image"]
     assert rs._Modular(mi["p"], mi["zeta_image"], 5).valid
