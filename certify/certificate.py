@@ -45,12 +45,9 @@ def _encode_value(v):
     return exact(v)
 
 
-def _claim_json(claim, data=None):
-    out = {"name": claim.name, "checks": claim.checks, "method": claim.method,
-           "result": claim.result, "reason": claim.reason, "values": _encode_value(claim.values)}
-    if data is not None:
-        out["data"] = data
-    return out
+def _claim_json(claim):
+    return {"name": claim.name, "checks": claim.checks, "method": claim.method,
+            "result": claim.result, "reason": claim.reason, "values": _encode_value(claim.values)}
 
 
 def build_certificate(scheme, N, max_depth=10):

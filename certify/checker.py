@@ -18,6 +18,7 @@ the exact field, mpmath's interval arithmetic, and the theorems cited in the REA
 It does not trust: any number, multiplicity, ball or tree written in the certificate.
 """
 
+import contextlib
 import json
 import sys
 from fractions import Fraction
@@ -198,11 +199,9 @@ def verify_paths(paths, verbose=False, schemes_dir=None, out=None, jobs=1):
         print("certify verify: no certificate files found", file=sys.stderr)
         return 2
     tasks = [(f, schemes_dir, verbose) for f in files]
-    if jobs > 1 and len(tasks) > 1:
-        with process_pool(jobs) as pool:
-            results = pool.map(_verify_one, tasks, chunksize=1)
-    else:
-        results = map(_verify_one, tasks)
+    parallel = jobs > 1 and len(tasks) > 1
+    with process_pool(jobs) if parallel else contextlib.nullcontext() as pool:
+        results = pool.map(_verify_one, tasks, chunksize=1) if parallel else list(map(_verify_one, tasks))
     bad = 0
     for ok, lines in results:
         bad += not ok

@@ -5,6 +5,7 @@ Exit codes: 0 every requested valence certified (or every certificate verified),
 """
 
 import argparse
+import contextlib
 import signal
 import sys
 import time
@@ -58,7 +59,7 @@ def _work(task):
     content, timings = build_certificate(scheme, N, max_depth)
     timings["total"] = time.perf_counter() - t0
     write_atomic(certificate_path(out_dir, scheme.name, N), make_document(content, timings))
-    return scheme.name, N, content["summary"], timings["total"], False
+    return scheme.name, N, content["summary"], timings["total"]
 
 
 class Progress:
@@ -140,16 +141,11 @@ def run(args):
     for name, N, summary in rows:
         progress.step(name, N, summary, 0.0, True)
     t0 = time.perf_counter()
-    if args.jobs > 1 and len(tasks) > 1:
-        with process_pool(args.jobs) as pool:
-            for name, N, summary, seconds, cached in pool.imap_unordered(_work, tasks):
-                rows.append((name, N, summary))
-                progress.step(name, N, summary, seconds, cached)
-    else:
-        for task in tasks:
-            name, N, summary, seconds, cached = _work(task)
+    parallel = args.jobs > 1 and len(tasks) > 1
+    with process_pool(args.jobs) if parallel else contextlib.nullcontext() as pool:
+        for name, N, summary, seconds in (pool.imap_unordered(_work, tasks) if parallel else map(_work, tasks)):
             rows.append((name, N, summary))
-            progress.step(name, N, summary, seconds, cached)
+            progress.step(name, N, summary, seconds, False)
     wall = time.perf_counter() - t0
     write_index(args.out, [scheme.name for scheme in schemes])
     rows.sort(key=lambda r: (r[0], r[1]))

@@ -20,7 +20,7 @@ import hashlib
 import json
 from fractions import Fraction
 
-__all__ = ["canonical_json", "content_hash", "rational", "exact", "ball", "cball", "decode_rational", "decode_exact_coeffs",
+__all__ = ["canonical_json", "content_hash", "rational", "exact", "ball", "cball", "decode_exact_coeffs",
            "decode_ball", "decode_cball"]
 
 
@@ -63,10 +63,6 @@ def ball(x, digits=12):
 
 def cball(z, digits=12):
     return {"re": ball(z.real, digits), "im": ball(z.imag, digits)}
-
-
-def decode_rational(text):
-    return Fraction(text)
 
 
 def decode_exact_coeffs(obj):

@@ -264,9 +264,6 @@ class CyclotomicNumber:
             prec *= 2
         raise ArithmeticError("sign undecided at the precision cap")
 
-    def real_part(self):
-        return (self + self.conj()) * Fraction(1, 2)
-
     def coefficients(self):
         """Rational coefficients c_0..c_{d-1} of the reduced form sum c_k zeta_M^k (as Fractions)."""
         return [Fraction(int(c.p), int(c.q)) for c in self.poly.coeffs()]

@@ -111,6 +111,17 @@ def test_first_rows_are_31_and_charpoly_is_section_4(name):
             assert charpoly(M6, w.field) == expected_charpoly(w, B.nu), (N, B.nu)
 
 
+def test_acb_matrix_contains_exact_entries():
+    w = load_scheme("li-ma-bao").weights(7)
+    B = fourier_block(w, 2)
+    A = B.to_acb_mat(96)
+    for i, j in [(1, 1), (2, 1), (2, 2), (1, 3), (8, 2), (20, 7)]:
+        tight = B.entry(i, j).to_acb(300)       # radius ~1e-80: inside any valid 96-bit ball
+        assert A[i, j].contains(tight)
+        assert A[i, j].rad() < 1e-25
+    assert A[1, 1].overlaps(fourier_sum(w, "alpha", 2).to_acb(200))
+
+
 def test_rings_5_and_6_are_unused():
     w = load_scheme("deng-ma").weights(7)
     ring56 = [INDEX[p] for p in POINTS if max(p) >= 5]
