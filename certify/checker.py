@@ -145,6 +145,11 @@ def verify_file(path, schemes_dir=None, log=None):
         _expect(len(recorded) == N and all(exact(w) == x for w, x in zip(weights.values[family], recorded)),
                 f"weights: recorded {family} differ from the scheme's exact weights")
     r = Replay(content, weights)
+    names = [claim["name"] for claim in content["claims"]]
+    required = _required_claims(N)
+    _expect(len(names) == len(set(names)), "claims: a claim is listed twice")
+    _expect(set(names) == required, "claims: missing " + ", ".join(sorted(required - set(names)))
+            + ("; unexpected " + ", ".join(sorted(set(names) - required)) if set(names) - required else ""))
     for claim in content["claims"]:
         rule = _replay_rule(claim["name"])
         _expect(rule is not None, f"claim {claim['name']}: no replay rule for this claim")
@@ -158,8 +163,27 @@ def verify_file(path, schemes_dir=None, log=None):
     return content["summary"]
 
 
+def _required_claims(N):
+    """Every claim a certificate of valence N must hold, by name."""
+    conditions = {f"{number}.{'b' if N == 3 else 'a'}" for number in (1, 2, 3, 4)}
+    return conditions | {"symmetry", "real_weights"} | set(REPLAY_SPECTRUM) | set(REPLAY_REGULARITY)
+
+
+def certified_from(results):
+    """(c1, bounded curvature = certified) from replayed claim results (README: what is proven)."""
+    spectrum_c1 = results["convergence"] is True and results["c1_spectrum"] is True
+    regular = results["regularity"] is True
+    c1 = spectrum_c1 and regular
+    return c1, c1 and results["bounded_curvature_spectrum"] is True
+
+
 def _check_summary(content, r):
     s, N, results = content["summary"], content["N"], r.results
+    c1, certified = certified_from(results)
+    _expect(s["c1"] == c1 and s["bounded_curvature"] == certified and s["certified"] == certified,
+            f"summary: certified/c1/bounded_curvature disagree with the replayed claims "
+            f"(replay: c1 {c1}, certified {certified})")
+    _expect(s["scheme"] == content["scheme"]["name"] and s["N"] == N, "summary: scheme or N disagrees")
     for number in (1, 2, 3, 4):
         key = f"{number}.{'b' if N == 3 else 'a'}"
         _expect(key in results, f"claim {key} is missing")
@@ -182,6 +206,7 @@ def _verify_one(task):
     try:
         summary = verify_file(path, schemes_dir, lines.append if verbose else None)
         status = "certified" if summary["certified"] else "replayed, NOT certified: " + summary["reason"]
+        # (verify_file has checked summary["certified"] against the replayed claims)
         return True, [f"OK   {path}: {status}"] + lines
     except CheckFailure as exc:
         return False, [f"FAIL {path}: {exc}"]

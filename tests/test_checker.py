@@ -10,6 +10,7 @@ from certify.checker import verify_paths
 from certify.cli import main
 from certify.encode import content_hash
 from certify.scheme import SCHEMES_DIR
+from helpers import write_variant
 
 ARCHIVE = Path(__file__).resolve().parent.parent / "certificates"
 
@@ -147,3 +148,39 @@ def test_whole_archive_verifies(capsys):
     code, out = verify(ARCHIVE, capsys)
     assert code == 0, out
     assert "141 of 141" in out or "142 of 142" in out
+
+
+def test_summary_cannot_claim_what_the_claims_do_not_prove(certs, tmp_path, capsys):
+    """A not-certified certificate whose summary is flipped to certified (and re-hashed) fails."""
+    path = write_variant(tmp_path, "novara-romani", [(r'"1" = "81/256", "2" = "81/256"', '"1" = "263/1024", "2" = "263/1024"'),
+                                                     (r'gamma = \{ default = "0", "1" = "81/256", "2" = "-9/256", "N" = "-9/256" \}',
+                                                      'gamma = { default = "0", "1" = "387/1024", "2" = "-13/2048", "N" = "-13/2048" }')])
+    out = tmp_path / "out"
+    assert main(["--scheme", str(path), "--N", "5", "--out", str(out)]) == 1
+    capsys.readouterr()
+    cert = out / "variant" / "N005.json"
+    schemes = path.parent
+    code, text = verify(cert, capsys, schemes=schemes)
+    assert code == 0 and "NOT certified" in text            # an honest negative certificate replays
+
+    for key in ("certified", "bounded_curvature"):
+        doc = json.loads(cert.read_text())
+        doc["certificate"]["summary"][key] = True
+        doc["content_sha256"] = content_hash(doc["certificate"])
+        forged = tmp_path / "forged" / "N005.json"
+        forged.parent.mkdir(exist_ok=True)
+        forged.write_text(json.dumps(doc))
+        code, text = verify(forged, capsys, schemes=schemes)
+        assert code == 1 and "summary: certified/c1/bounded_curvature disagree" in text, text
+
+
+def test_removed_or_duplicated_claim_is_caught(certs, tmp_path, capsys):
+    def remove(c):
+        c["claims"] = [x for x in c["claims"] if x["name"] != "bounded_curvature_spectrum"]
+    code, out = verify(tampered(certs, tmp_path, "novara-romani/N005.json", remove), capsys)
+    assert code == 1 and "claims: missing bounded_curvature_spectrum" in out
+
+    def duplicate(c):
+        c["claims"].append(dict(claim(c, "1.a")))
+    code, out = verify(tampered(certs, tmp_path, "novara-romani/N005.json", duplicate), capsys)
+    assert code == 1 and "listed twice" in out
