@@ -13,6 +13,7 @@ from pathlib import Path
 
 from .archive import existing_matches, remove_stale_temporaries, write_index
 from .certificate import build_certificate, certificate_path, make_document, write_atomic
+from .checker import verify_paths
 from .parallel import process_pool
 from .scheme import SchemeError, available_schemes, load_scheme
 
@@ -157,7 +158,6 @@ def run(args):
 
 
 def run_verify(args):
-    from .checker import verify_paths
     if args.jobs < 1:
         raise UsageError("--jobs must be >= 1")
     return verify_paths(args.paths, verbose=args.verbose, schemes_dir=args.schemes, jobs=args.jobs)

@@ -94,19 +94,17 @@ class _Parser:
             raise ExpressionError(f"unexpected {self.peek()[1]!r} in {self.text!r}")
         return node
 
-    def expr(self):
-        node = self.term()
-        while self.peek() in (("op", "+"), ("op", "-")):
-            op = self.take()[1]
-            node = ("add" if op == "+" else "sub", node, self.term())
+    def _left_associative(self, operand, ops):
+        node = operand()
+        while self.peek()[0] == "op" and self.peek()[1] in ops:
+            node = (ops[self.take()[1]], node, operand())
         return node
 
+    def expr(self):
+        return self._left_associative(self.term, {"+": "add", "-": "sub"})
+
     def term(self):
-        node = self.unary()
-        while self.peek() in (("op", "*"), ("op", "/")):
-            op = self.take()[1]
-            node = ("mul" if op == "*" else "div", node, self.unary())
-        return node
+        return self._left_associative(self.unary, {"*": "mul", "/": "div"})
 
     def unary(self):
         if self.peek() == ("op", "-"):
