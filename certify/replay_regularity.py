@@ -16,6 +16,8 @@
   reflection symmetry holds (Remark 5.3).
 """
 
+from fractions import Fraction
+
 from .charmap import CHECKS, net_layout, subdominant_eigenvector
 from .encode import decode_cball
 from .intervals import enclose
@@ -64,29 +66,34 @@ def replay_eigenvector(r, claim):
 
 
 def _ball_contains(x, bounds):
-    """The exact complex number x lies in the recorded rectangle ((re_lo, re_hi), (im_lo, im_hi)).
+    """The exact complex number x lies in the rectangle ((re_lo, re_hi), (im_lo, im_hi))."""
+    return all(_coordinate_in(x, part, lo, hi) for (lo, hi), part in zip(bounds, ("re", "im")))
 
-    A component of radius 0 is compared exactly in Q(zeta_M) (Re x = q iff x + conj x = 2q;
-    Im x = q iff x = conj x for q = 0, else (x - conj x)^2 = -4 q^2 with the sign of q);
-    otherwise an enclosure of x, sharpened until it fits or the precision cap is reached,
-    must lie inside the interval.
+
+def _coordinate_in(x, part, lo, hi):
+    """lo <= Re x <= hi (part "re") or lo <= Im x <= hi (part "im"), for rationals lo <= hi.
+
+    A point interval is decided exactly in Q(zeta_M): Re x = q iff x + conj x = 2q; Im x = q
+    iff x = conj x for q = 0, else (x - conj x)^2 = -4 q^2 and Im x has the sign of q (from an
+    enclosure).  Otherwise an enclosure of x, sharpened until it fits or the precision cap is
+    reached, must lie inside [lo, hi].
     """
-    d = x - x.conj()
-    for (lo, hi), part in zip(bounds, ("re", "im")):
-        if lo == hi and part == "re" and x + x.conj() != 2 * lo:
+    if lo == hi:
+        d = x - x.conj()
+        if part == "re" and x + x.conj() != 2 * lo:
             return False
-        if lo == hi and part == "im" and (d != 0 if lo == 0 else d * d != -4 * lo * lo):
+        if part == "im" and (d != 0 if lo == 0 else d * d != -4 * lo * lo):
             return False
-        for prec in _PRECS:
-            box = enclose(x, prec)
-            low, high = box.re if part == "re" else box.im
-            if lo == hi and lo != 0 and (low > 0) == (lo > 0) and (high < 0) == (lo < 0):
-                break                                    # the sign of the exact Im x
-            if lo == hi and lo == 0 or lo <= low and high <= hi:
-                break
-        else:
-            return False
-    return True
+        if part == "re" or lo == 0:
+            return True
+    for prec in _PRECS:
+        box = enclose(x, prec)
+        low, high = box.re if part == "re" else box.im
+        if lo == hi and ((low > 0) if lo > 0 else (high < 0)):
+            return True                                  # the sign of the exact Im x
+        if lo != hi and lo <= low and high <= hi:
+            return True
+    return False
 
 
 # ------------------------------------------------------------------ integer interval nets
@@ -174,6 +181,21 @@ def net_passes(lo, hi):
     return True
 
 
+def _check_recorded_net(fixed_point, q, values, part, lo, hi, label):
+    """The producer's recorded initial net q (units 2^-P) must enclose the exact net entries
+    `values`: checked by containing the checker's own enclosure (units 2^-Q_BITS) or, failing
+    that, exactly (:func:`_coordinate_in`)."""
+    P = fixed_point["P"]
+    shift = Q_BITS - P
+    rec_lo, rec_hi = fixed_point["initial_nets"]["lo"][q], fixed_point["initial_nets"]["hi"][q]
+    for m in range(6):
+        for n in range(6):
+            a, b = rec_lo[m][n], rec_hi[m][n]
+            if not (a << shift <= lo[m][n] and hi[m][n] <= b << shift) and \
+                    not _coordinate_in(values[m][n], part, Fraction(a, 1 << P), Fraction(b, 1 << P)):
+                _fail(f"claim condition_5a: {label}: the recorded initial net does not enclose entry ({m},{n})")
+
+
 def _walk(tree, lo, hi):
     """Follow a preorder quadtree string; returns (all leaves '0' verified, depth, leaves)."""
     pos, passed, depth, leaves = 0, True, 0, 0
@@ -211,20 +233,24 @@ def replay_condition_5a(r, claim):
     if len(checks) != len(CHECKS):
         _fail(f"claim condition_5a: {len(checks)} checks recorded, {len(CHECKS)} required")
     F, N = r.F, r.N
-    intervals = {}                                          # (sector k, index, coordinate) -> ints
+    points, intervals = {}, {}                              # (k, index) -> exact; (k, index, coordinate) -> ints
     all_passed, depth_max, leaf_total = True, 0, 0
-    for ((a, b), coord), entry in zip(CHECKS, checks):
+    for q, (((a, b), coord), entry) in enumerate(zip(CHECKS, checks)):
         label = f"patch ({a},{b}) {coord}"
         if entry["patch"] != [a, b] or entry["coordinate"] != coord:
             _fail(f"claim condition_5a: check {label} is missing or out of order")
         lo = [[0] * 6 for _ in range(6)]
         hi = [[0] * 6 for _ in range(6)]
+        values = [[None] * 6 for _ in range(6)]
         for m, row in enumerate(net_layout(a, b)):
             for n, (k, idx) in enumerate(row):
-                if (k, idx, coord) not in intervals:   # omega^k v_idx (the centre is 0)
-                    x = F.zeta(F.M // N * k) * eig.values[idx - 1] if idx else F.zero
+                if (k, idx) not in points:                 # omega^k v_idx (the centre is 0)
+                    points[(k, idx)] = F.zeta(F.M // N * k) * eig.values[idx - 1] if idx else F.zero
+                x = values[m][n] = points[(k, idx)]
+                if (k, idx, coord) not in intervals:
                     intervals[(k, idx, coord)] = (0, 0) if x.is_zero() else _grid_interval(x, coord)
                 lo[m][n], hi[m][n] = intervals[(k, idx, coord)]
+        _check_recorded_net(data["fixed_point"], q, values, "re" if coord == "x" else "im", lo, hi, label)
         try:
             passed, depth, leaves = _walk(entry["tree"], lo, hi)
         except _Failure as exc:

@@ -74,6 +74,8 @@ EDITS = {
         else "10000"), "claim condition_5a"),
     "an eigenvector ball": (lambda c: bump_digit(c["regularity"]["eigenvector"]["balls"][3]["re"]["mid"]),
                             "claim eigenvector"),
+    "a recorded initial net": (lambda c: c["regularity"]["fixed_point"]["initial_nets"]["lo"][3][2].__setitem__(
+        4, c["regularity"]["fixed_point"]["initial_nets"]["lo"][3][2][4] + 5), "claim condition_5a"),
     "a weight": (lambda c: c["weights"]["beta"].__setitem__(0, "81/255"), "weights"),
     "the summary": (lambda c: c["summary"].__setitem__("symmetry", False), "summary"),
 }
