@@ -135,7 +135,12 @@ def run(args):
     for note in notes:
         print(f"note: {note}", file=sys.stderr)
     for scheme in schemes:
-        remove_stale_temporaries(Path(args.out) / scheme.name)
+        folder = Path(args.out) / scheme.name
+        try:
+            folder.mkdir(parents=True, exist_ok=True)
+        except OSError as exc:
+            raise UsageError(f"--out: cannot create {folder} ({exc.strerror or exc})") from None
+        remove_stale_temporaries(folder)
     if not tasks and not rows:
         raise UsageError("nothing to do: no requested valence is defined by the scheme")
     progress = Progress(len(tasks) + len(rows))
@@ -204,6 +209,9 @@ def main(argv=None):
         return run(args)
     except (SchemeError, UsageError) as exc:
         print(f"certify: error: {exc}", file=sys.stderr)
+        return 2
+    except OSError as exc:
+        print(f"certify: error: {exc.filename or ''}: {exc.strerror or exc}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
         print("certify: interrupted; finished certificates are kept, rerun to complete", file=sys.stderr)

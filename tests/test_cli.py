@@ -33,6 +33,14 @@ def test_bad_valences_exit_2_with_one_line(text, tmp_path):
     assert not any(tmp_path.iterdir())
 
 
+def test_unwritable_output_folder_is_a_one_line_error(tmp_path):
+    blocker = tmp_path / "file"
+    blocker.write_text("not a folder")
+    r = run_cli("--scheme", "novara-romani", "--N", "5", "--out", str(blocker / "sub"))
+    assert r.returncode == 2 and "Traceback" not in r.stderr
+    assert r.stderr.strip().splitlines()[-1].startswith("certify: error: --out: cannot create")
+
+
 def test_only_n4_is_nothing_to_do(tmp_path):
     r = run_cli("--scheme", "deng-ma", "--N", "4", "--out", str(tmp_path))
     assert r.returncode == 2 and "N = 4 is the regular valence" in r.stderr
