@@ -21,12 +21,12 @@ from pathlib import Path
 from . import __version__
 from .blocks import fourier_blocks
 from .conditions import reality_claim, symmetry_claim, table3
-from .encode import content_hash, exact
+from .encode import canonical_json, content_hash, exact, text_hash
 from .regularity import check_regularity
 from .spectrum import analyse_spectrum
 
-__all__ = ["SCHEMA", "build_certificate", "write_atomic", "write_atomic_text",
-           "certificate_path", "read_certificate", "make_document", "CertificateError"]
+__all__ = ["SCHEMA", "build_certificate", "certificate_text", "write_atomic_text",
+           "certificate_path", "read_certificate", "CertificateError"]
 
 SCHEMA = "certify-certificate/1"
 
@@ -138,15 +138,13 @@ def write_atomic_text(path, text):
         raise
 
 
-def write_atomic(path, document):
-    """Write a certificate document as compact, key-sorted JSON, atomically."""
-    write_atomic_text(path, json.dumps(document, sort_keys=True, separators=(",", ":"), ensure_ascii=True) + "\n")
-
-
-def make_document(content, timings):
-    return {"certificate": content, "content_sha256": content_hash(content),
-            "run": {"date": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()),
-                    "seconds": {k: round(v, 4) for k, v in timings.items()}}}
+def certificate_text(content, timings):
+    """The certificate file: {"certificate": content, "content_sha256": ..., "run": ...} as compact,
+    key-sorted JSON, whose "certificate" part is exactly the canonical text that is hashed."""
+    canonical = canonical_json(content)
+    run = {"date": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()),
+           "seconds": {k: round(v, 4) for k, v in timings.items()}}
+    return f'{{"certificate":{canonical},"content_sha256":"{text_hash(canonical)}","run":{canonical_json(run)}}}\n'
 
 
 def read_certificate(path):

@@ -12,7 +12,7 @@ import time
 from pathlib import Path
 
 from .archive import existing_matches, remove_stale_temporaries, write_index
-from .certificate import build_certificate, certificate_path, make_document, write_atomic
+from .certificate import build_certificate, certificate_path, certificate_text, write_atomic_text
 from .checker import verify_paths
 from .parallel import process_pool
 from .scheme import SchemeError, available_schemes, load_scheme
@@ -59,7 +59,7 @@ def _work(task):
     t0 = time.perf_counter()
     content, timings = build_certificate(scheme, N, max_depth)
     timings["total"] = time.perf_counter() - t0
-    write_atomic(certificate_path(out_dir, scheme.name, N), make_document(content, timings))
+    write_atomic_text(certificate_path(out_dir, scheme.name, N), certificate_text(content, timings))
     return scheme.name, N, content["summary"], timings["total"]
 
 

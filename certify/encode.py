@@ -20,7 +20,7 @@ import hashlib
 import json
 from fractions import Fraction
 
-__all__ = ["canonical_json", "content_hash", "rational", "exact", "ball", "cball", "decode_exact_coeffs",
+__all__ = ["canonical_json", "content_hash", "text_hash", "rational", "exact", "ball", "cball", "decode_exact_coeffs",
            "decode_ball", "decode_cball"]
 
 
@@ -29,9 +29,14 @@ def canonical_json(obj):
     return json.dumps(obj, sort_keys=True, separators=(",", ":"), ensure_ascii=True)
 
 
+def text_hash(text):
+    """SHA-256 (hex) of a text's ASCII/UTF-8 bytes."""
+    return hashlib.sha256(text.encode()).hexdigest()
+
+
 def content_hash(obj):
     """SHA-256 (hex) of the canonical JSON of obj."""
-    return hashlib.sha256(canonical_json(obj).encode()).hexdigest()
+    return text_hash(canonical_json(obj))
 
 
 def rational(q):

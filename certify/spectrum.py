@@ -815,6 +815,7 @@ def block_spectrum(block, max_prec=2048):
     if lhs[lz:] != rhs[rz:] or zeros_l + lz != zeros_r + rz:
         raise ArithmeticError("internal error: factorisation does not multiply back to the charpoly")
 
+    # display order only (largest modulus first): the float decides nothing
     roots = sorted(exact_roots.values(), key=lambda r: -abs(complex(r.value.to_acb(53).mid())))
     out = BlockSpectrum(block.N, block.nu, F, pieces, deps, charpolys, roots, factors,
                         all(e.is_zero() for e in rows[0]), block)
@@ -928,6 +929,7 @@ def _lt_lambda(root, lam):
 
 
 def _approx_modulus(kind, obj):
+    """A float modulus, only to pick a candidate (then proven) and to print messages."""
     if kind == "exact":
         return abs(complex(obj.value.to_acb(53).mid()))
     f, i = obj
