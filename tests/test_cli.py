@@ -152,3 +152,24 @@ def test_negative_controls_are_not_certified(tmp_path, capsys, edits, valences, 
     for f in (out / "variant").glob("N*.json"):
         s = json.loads(f.read_text())["certificate"]["summary"]
         assert s["certified"] is False and reason in s["reason"]
+
+
+def test_progress_bar_on_a_terminal_and_plain_lines_otherwise():
+    import io
+
+    from certify.cli import Progress
+
+    class Terminal(io.StringIO):
+        def isatty(self):
+            return True
+
+    summary = {"certified": True}
+    tty, plain = Terminal(), io.StringIO()
+    for stream in (tty, plain):
+        bar = Progress(2, stream)
+        bar.step("deng-ma", 5, summary, 0.1, False)
+        bar.step("deng-ma", 6, {"certified": False}, 0.2, True)
+    assert "\r[###############...............] 1/2 deng-ma N=5 certified" in tty.getvalue()
+    assert tty.getvalue().endswith("\n") and "NOT certified (cached)" in tty.getvalue()
+    assert plain.getvalue().splitlines() == ["1/2 deng-ma N=5: certified (0.10 s)",
+                                             "2/2 deng-ma N=6: NOT certified (cached)"]
