@@ -5,4 +5,4 @@ Data flows one way: scheme -> field/expr -> topology -> blocks -> conditions -> 
 charmap -> regularity -> certificate -> cli.  The checker (certify.checker) is independent.
 """
 
-__version__ = "0.1.0"
+__version__ = "0.2.0"

@@ -214,6 +214,13 @@ def _verify_one(task):
         return False, [f"FAIL {path}: malformed certificate ({type(exc).__name__}: {exc})"]
 
 
+def _size(path):
+    try:
+        return path.stat().st_size
+    except OSError:
+        return 0
+
+
 def verify_paths(paths, verbose=False, schemes_dir=None, out=None, jobs=1):
     """Verify files and folders (recursively, NXXX.json); prints one line per file; exit code."""
     out = out or sys.stdout
@@ -226,7 +233,14 @@ def verify_paths(paths, verbose=False, schemes_dir=None, out=None, jobs=1):
     tasks = [(f, schemes_dir, verbose) for f in files]
     parallel = jobs > 1 and len(tasks) > 1
     with process_pool(jobs) if parallel else contextlib.nullcontext() as pool:
-        results = pool.map(_verify_one, tasks, chunksize=1) if parallel else list(map(_verify_one, tasks))
+        if parallel:   # largest files (the costly valences) first, for balanced jobs; report in order
+            order = sorted(range(len(tasks)), key=lambda i: -_size(files[i]))
+            done = pool.map(_verify_one, [tasks[i] for i in order], chunksize=1)
+            results = [None] * len(tasks)
+            for i, result in zip(order, done):
+                results[i] = result
+        else:
+            results = map(_verify_one, tasks)
     bad = 0
     for ok, lines in results:
         bad += not ok

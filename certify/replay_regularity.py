@@ -148,25 +148,27 @@ def _le_K(a, b):
 
 
 def net_passes(lo, hi):
-    """Condition 5.a (i)-(iii) (NOTES section 3) for every net in the integer box [lo, hi]."""
+    """Condition 5.a (i)-(iii) (NOTES section 3) for every net in the integer box [lo, hi].
+
+    Interval bounds: s = 2 z[m][n] - z[m][n-1] - z[m][n+1] lies in [s_lo, s_hi], so
+    c_m = max_n |s| lies in [max(0, max s_lo, -min s_hi), max(max s_hi, -min s_lo)]; the
+    differences z[m+1][n] - z[m][n] (n = 2, 3) likewise, then Delta = max and delta = min.
+    Each inequality must hold for the worst endpoints; a ratio needs num > 0 and den > 0.
+    """
     c_lo, c_hi = [], []
-    for m in range(6):
-        up, down = [], []
-        for n in range(1, 5):
-            s_lo = 2 * lo[m][n] - hi[m][n - 1] - hi[m][n + 1]
-            s_hi = 2 * hi[m][n] - lo[m][n - 1] - lo[m][n + 1]
-            up.append(max(s_hi, -s_lo))
-            down.append(max(s_lo, -s_hi, 0))
-        c_hi.append(max(up))
-        c_lo.append(max(down))
+    for L, H in zip(lo, hi):
+        s_lo = [2 * L[n] - H[n - 1] - H[n + 1] for n in (1, 2, 3, 4)]
+        s_hi = [2 * H[n] - L[n - 1] - L[n + 1] for n in (1, 2, 3, 4)]
+        c_hi.append(max(max(s_hi), -min(s_lo)))
+        c_lo.append(max(0, max(s_lo), -min(s_hi)))
     D_lo, D_hi, d_lo, d_hi = [], [], [], []
     for m in range(5):
-        lows = [lo[m + 1][n] - hi[m][n] for n in (2, 3)]
-        highs = [hi[m + 1][n] - lo[m][n] for n in (2, 3)]
-        D_lo.append(max(lows))
-        D_hi.append(max(highs))
-        d_lo.append(min(lows))
-        d_hi.append(min(highs))
+        a2, a3 = lo[m + 1][2] - hi[m][2], lo[m + 1][3] - hi[m][3]      # lower bounds of the differences
+        b2, b3 = hi[m + 1][2] - lo[m][2], hi[m + 1][3] - lo[m][3]      # upper bounds
+        D_lo.append(max(a2, a3))
+        D_hi.append(max(b2, b3))
+        d_lo.append(min(a2, a3))
+        d_hi.append(min(b2, b3))
     for m in range(5):                                                     # (i)
         if not c_hi[m + 1] + c_hi[m] < 4 * d_lo[m]:
             return False

@@ -12,8 +12,8 @@ Re-checked for every block nu of ``content["spectrum"]["blocks"]`` (listed as nu
 
 1. **pieces**: the recorded index sets partition 0..42; every exactly nonzero entry (i, j) of the
    recomputed block has piece(j) at or before piece(i) (so the block is block-lower-triangular and
-   its characteristic polynomial is the product of the pieces'); recorded ``depends_on``, labels and
-   ``centre_row_zero`` are the recomputed ones;
+   its characteristic polynomial is the product of the pieces'); recorded labels and
+   ``centre_row_zero`` are the recomputed ones (dependencies are recomputed, not recorded);
 2. **charpolys** of the pieces: recomputed exactly (closed forms up to 2x2, else power sums and
    Newton's identities, see :func:`_charpoly`) and compared;
 3. **factorisation**: each exact root v has, in every piece's charpoly p_k, the exact multiplicity
@@ -38,7 +38,9 @@ Re-checked for every block nu of ``content["spectrum"]["blocks"]`` (listed as nu
    disc is still valid).  ``modulus_upper`` >= |z| + rho and ``real_proven`` (real coefficients and a
    real centre) are re-derived;
 6. **derived blocks**: a block recorded as the conjugate of block N - nu is allowed only if every
-   weight is exactly real; its data must then be the conjugate of the source block's (replayed) data;
+   weight is exactly real; it records only its eigenvalues (exact roots, factor degrees and
+   multiplicities, discs) and Jordan data, which must be the conjugates of the source block's
+   (replayed) ones; its pieces and factors are the source's, conjugated;
 7. **Jordan data** of 1/4 and 1/2: the subspace E (pieces between the pieces having mu, module
    docstring 6 of :mod:`certify.spectrum`) is recomputed, and the nullities of (A_E - mu I)^k by
    exact Gaussian elimination;
@@ -385,8 +387,7 @@ def _replay_source(r, e, dec, mod):
     _expect(e["centre_row_zero"] == all(x.is_zero() for x in rows[0]), name, f"{where}: centre_row_zero is wrong")
     polys = []
     for k, p in enumerate(e["pieces"]):
-        _expect(p["depends_on"] == sorted(deps[k]) and p["label"] == _label(pieces[k]), name,
-                f"{where}: piece {k}: recorded dependencies or label differ from the block's")
+        _expect(p["label"] == _label(pieces[k]), name, f"{where}: piece {k}: recorded label differs from the block's")
         cp = _charpoly([[rows[i][j] for j in pieces[k]] for i in pieces[k]], F)
         _expect(len(p["charpoly"]) == len(cp) and all(dec(o).poly == c.poly for o, c in zip(p["charpoly"], cp)), name,
                 f"{where}: piece {k} ({p['label']}): recorded characteristic polynomial differs from the exact one")
@@ -467,21 +468,19 @@ def _replay_source(r, e, dec, mod):
 
 
 def _conj_view(e, dec, conj):
-    """The recorded data of a block with every non-rational exact value decoded (and conjugated if
-    ``conj``), leaving out what a derived block does not copy (nu, derivation, jordan, max modulus)."""
+    """The eigenvalue part of a block's record (exact roots, factor degrees and multiplicities, discs)
+    with every non-rational exact value decoded (and conjugated if ``conj``): what a derived block
+    records, and what it must share with the conjugate of its source block."""
     def val(obj):
         return obj if isinstance(obj, str) else (dec(obj).conj() if conj else dec(obj))
 
     def ball(b, flip=1):
         return (flip * int(b["mid"][0]), int(b["mid"][1])), tuple(b["rad"])
-    return {"pieces": [(p["indices"], p["label"], p["depends_on"], [val(x) for x in p["charpoly"]])
-                       for p in e["pieces"]],
-            "roots": [(val(x["value"]), x["multiplicity"], x["by_piece"]) for x in e["exact_roots"]],
-            "factors": [([val(x) for x in fd["coeffs"]], fd["degree"], fd["multiplicity"], fd["sources"], fd["prec"],
+    return {"roots": [(val(x["value"]), x["multiplicity"], x["by_piece"]) for x in e["exact_roots"]],
+            "factors": [(fd["degree"], fd["multiplicity"], fd["sources"], fd["prec"],
                          fd["real_coefficients"], fd["discs_disjoint"],
                          [(ball(d["centre"]["re"]), ball(d["centre"]["im"], -1 if conj else 1), ball(d["radius"]),
                            d["modulus_upper"], d["real_proven"]) for d in fd["discs"]]) for fd in e["factors"]],
-            "certificates": e["certificates"], "centre_row_zero": e["centre_row_zero"],
             "multiplicity_total": e["multiplicity_total"]}
 
 

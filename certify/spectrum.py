@@ -30,7 +30,8 @@ What is proven, and how (no floating-point number decides anything here):
 5. **Conjugate blocks.**  When every weight is real (:func:`certify.conditions.reality_claim`,
    exact), S-hat_{N-nu} = conj(S-hat_nu) entrywise, so the spectrum of block N-nu is the
    conjugate of that of block nu, with the same multiplicities and Jordan structure; such
-   blocks are recorded as ``derived`` (with the reason) instead of being recomputed.
+   blocks are recorded as ``derived`` (with the reason) instead of being recomputed, with their
+   eigenvalues only (their pieces and factors are the source block's, conjugated).
 6. **Jordan structure** of an exact eigenvalue mu (1/4, and 1/2 in blocks 1, N-1): exact
    nullities of (S-hat_nu - mu I)^k.  With the pieces in dependency order, let E be the set
    of pieces that lie on a dependency path between pieces having mu as an eigenvalue (both
@@ -1340,8 +1341,7 @@ def _data(weights, spectra, an, per_nu_max, real):
             "derived": s.derived_from is not None,
             "derived_from": s.derived_from,
             "derivation": s.derivation,
-            "pieces": [{"indices": p, "label": _label(p),
-                        "depends_on": sorted(s.piece_deps[k]), "charpoly": _poly_data(s.piece_charpolys[k])}
+            "pieces": [{"indices": p, "label": _label(p), "charpoly": _poly_data(s.piece_charpolys[k])}
                        for k, p in enumerate(s.pieces)],
             "centre_row_zero": s.centre_row_zero,
             "exact_roots": [{"value": exact(r.value), "value_str": _exact_str(r.value), "multiplicity": r.multiplicity,
@@ -1367,6 +1367,11 @@ def _data(weights, spectra, an, per_nu_max, real):
             else:
                 fd["reason"] = f.reason
             entry["factors"].append(fd)
+        if s.derived_from is not None:   # a derived block keeps its eigenvalues; the rest is its source's
+            for key in ("pieces", "certificates", "centre_row_zero"):
+                del entry[key]
+            for fd in entry["factors"]:
+                del fd["coeffs"]
         blocks.append(entry)
     return {
         "N": N, "field_M": weights.field.M, "block_size": 43,

@@ -241,6 +241,9 @@ def test_certificate_data_replays_without_flint():
         total = sum(r["multiplicity"] for r in blk["exact_roots"])
         total += sum(f["degree"] * f["multiplicity"] for f in blk["factors"])
         assert total == 43
+        if blk["derived"]:                        # eigenvalues only: the conjugates of its source's
+            assert "pieces" not in blk and all("coeffs" not in f for f in blk["factors"])
+            continue
         for f in blk["factors"]:
             coeffs = []
             for c in f["coeffs"]:
