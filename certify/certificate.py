@@ -25,7 +25,7 @@ from .encode import canonical_json, content_hash, exact, text_hash
 from .regularity import check_regularity
 from .spectrum import analyse_spectrum
 
-__all__ = ["SCHEMA", "build_certificate", "certificate_text", "write_atomic_text",
+__all__ = ["SCHEMA", "build_certificate", "certified_from", "certificate_text", "write_atomic_text",
            "certificate_path", "read_certificate", "CertificateError"]
 
 SCHEMA = "certify-certificate/1"
@@ -48,6 +48,16 @@ def _encode_value(v):
 def _claim_json(claim):
     return {"name": claim.name, "checks": claim.checks, "method": claim.method,
             "result": claim.result, "reason": claim.reason, "values": _encode_value(claim.values)}
+
+
+def certified_from(results):
+    """(C1, certified) from claim results by name: what the summary may say (README).
+
+    C1 = convergence, the C1 spectrum and a regular characteristic map; certified (= bounded
+    curvature) = C1 and the bounded-curvature spectrum.  Only results that are exactly True count.
+    """
+    c1 = all(results[name] is True for name in ("convergence", "c1_spectrum", "regularity"))
+    return c1, c1 and results["bounded_curvature_spectrum"] is True
 
 
 def build_certificate(scheme, N, max_depth=10):
@@ -75,8 +85,7 @@ def build_certificate(scheme, N, max_depth=10):
     claims += [_claim_json(c) for c in spectrum.claims]
     claims += [_claim_json(c) for c in regularity.claims]
     s, r = spectrum.summary, regularity.summary
-    certified = bool(s["convergence"] and s["c1_spectrum"] and s["bounded_curvature_spectrum"]
-                     and r["certified"])
+    c1, certified = certified_from({c.name: c.result for c in spectrum.claims + regularity.claims})
     summary = {
         "scheme": scheme.name,
         "N": N,
@@ -90,7 +99,7 @@ def build_certificate(scheme, N, max_depth=10):
         "eta_multiplicity": s["eta_multiplicity"],
         "max_other_modulus": s["max_other_modulus"],
         "regularity": {k: r[k] for k in ("max_depth", "leaves", "checks", "certified")},
-        "c1": bool(s["convergence"] and s["c1_spectrum"] and r["certified"]),
+        "c1": c1,
         "bounded_curvature": certified,
         "certified": certified,
         "reason": "; ".join(x for x in (s.get("reason", ""), r.get("reason", "")) if x),

@@ -24,7 +24,7 @@ import sys
 from fractions import Fraction
 from pathlib import Path
 
-from .certificate import CertificateError, read_certificate
+from .certificate import CertificateError, certified_from, read_certificate
 from .encode import exact
 from .intervals import real_interval
 from .replay import CheckFailure, Replay, expect as _expect
@@ -167,14 +167,6 @@ def _required_claims(N):
     """Every claim a certificate of valence N must hold, by name."""
     conditions = {f"{number}.{'b' if N == 3 else 'a'}" for number in (1, 2, 3, 4)}
     return conditions | {"symmetry", "real_weights"} | set(REPLAY_SPECTRUM) | set(REPLAY_REGULARITY)
-
-
-def certified_from(results):
-    """(c1, bounded curvature = certified) from replayed claim results (README: what is proven)."""
-    spectrum_c1 = results["convergence"] is True and results["c1_spectrum"] is True
-    regular = results["regularity"] is True
-    c1 = spectrum_c1 and regular
-    return c1, c1 and results["bounded_curvature_spectrum"] is True
 
 
 def _check_summary(content, r):
