@@ -24,7 +24,7 @@ from flint import acb_mat, ctx
 
 from .topology import CENTRE, INDEX, POINTS, stencil
 
-__all__ = ["Block", "FourierBlocks", "fourier_block", "fourier_blocks", "full_matrix", "SIZE"]
+__all__ = ["Block", "FourierBlocks", "dependency_pieces", "fourier_block", "fourier_blocks", "full_matrix", "SIZE"]
 
 SIZE = len(POINTS) + 1  # 43
 
@@ -73,6 +73,45 @@ class Block:
         """An acb_mat whose balls contain the exact entries (computed at prec bits)."""
         with ctx.workprec(prec):
             return acb_mat([[e.to_acb(prec) for e in row] for row in self.rows])
+
+
+def dependency_pieces(block, indices=None):
+    """Strongly connected components ("pieces") of a block's dependency graph, dependencies first.
+
+    Nodes are ``indices`` (default: all 43); i depends on j when entry (i, j) is exactly
+    nonzero (edges leaving ``indices`` are ignored).  Tarjan's algorithm emits a component only
+    after every component it depends on, so in this order the block restricted to ``indices``
+    is block-lower-triangular.  Each piece is a sorted list of indices.
+    """
+    nodes = list(range(block.size()) if indices is None else indices)
+    inside = set(nodes)
+    succ = {i: [j for j in nodes if j in inside and not block.rows[i][j].is_zero()] for i in nodes}
+    index, low, on_stack, stack, out = {}, {}, set(), [], []
+
+    def visit(v):  # recursion depth <= 43
+        index[v] = low[v] = len(index)
+        stack.append(v)
+        on_stack.add(v)
+        for w in succ[v]:
+            if w not in index:
+                visit(w)
+                low[v] = min(low[v], low[w])
+            elif w in on_stack:
+                low[v] = min(low[v], index[w])
+        if low[v] == index[v]:
+            piece = []
+            while True:
+                w = stack.pop()
+                on_stack.discard(w)
+                piece.append(w)
+                if w == v:
+                    break
+            out.append(sorted(piece))
+
+    for v in nodes:
+        if v not in index:
+            visit(v)
+    return out
 
 
 def fourier_block(weights, nu, stencils=None):

@@ -70,10 +70,11 @@ from functools import lru_cache
 
 from flint import acb, acb_poly, arb, ctx, fmpq, fmpq_poly, fmpz_mat, fmpz_poly
 
+from .blocks import dependency_pieces
 from .conditions import Claim
 from .topology import CENTRE, INDEX, POINTS, normalize
 
-__all__ = ["Eigenvector", "subdominant_eigenvector", "dependency_components", "characteristic_mesh",
+__all__ = ["Eigenvector", "subdominant_eigenvector", "characteristic_mesh",
            "net_layout", "net_keys", "net_values_exact", "point_balls", "PATCHES", "CHECKS", "V37",
            "exact_rref"]
 
@@ -163,46 +164,6 @@ def _kernel_vector(R, pivots, n, F):
     return k
 
 
-def dependency_components(block):
-    """Strongly connected components of the dependency graph of M-hat_1, dependencies first.
-
-    Nodes are the 43-vector indices 1..42 (the centre row and column of S-hat_1 are zero for
-    nu = 1, (3.3)); i depends on j when block.rows[i][j] is nonzero (exact test).  Tarjan's
-    algorithm emits a component only after every component it depends on, which is the
-    order needed by (*) in the module docstring.  Each component is a sorted list of indices.
-    """
-    n = N_POINTS
-    succ = {i: [j for j in range(1, n + 1) if not block.rows[i][j].is_zero()] for i in range(1, n + 1)}
-    index, low, on_stack, stack, out = {}, {}, set(), [], []
-    counter = [0]
-
-    def visit(v):  # recursion depth <= 42
-        index[v] = low[v] = counter[0]
-        counter[0] += 1
-        stack.append(v)
-        on_stack.add(v)
-        for w in succ[v]:
-            if w not in index:
-                visit(w)
-                low[v] = min(low[v], low[w])
-            elif w in on_stack:
-                low[v] = min(low[v], index[w])
-        if low[v] == index[v]:
-            comp = []
-            while True:
-                w = stack.pop()
-                on_stack.discard(w)
-                comp.append(w)
-                if w == v:
-                    break
-            out.append(sorted(comp))
-
-    for v in range(1, n + 1):
-        if v not in index:
-            visit(v)
-    return out
-
-
 # ------------------------------------------------------------------ the eigenvector
 
 @dataclass
@@ -244,7 +205,7 @@ def subdominant_eigenvector(block1):
         raise ValueError("the subdominant eigenvector lives in the block nu = 1")
     F, rows = block1.field, block1.rows
     half = F(Fraction(1, 2))
-    comps = dependency_components(block1)
+    comps = dependency_pieces(block1, range(1, N_POINTS + 1))  # the centre is 0 at nu = 1, (3.3)
     nz = {i: [j for j in range(1, N_POINTS + 1) if not rows[i][j].is_zero()] for i in range(1, N_POINTS + 1)}
     v = [None] * (N_POINTS + 1)
     v[0] = F.zero

@@ -63,7 +63,7 @@ from math import ceil, floor, gcd, isqrt
 
 from .encode import canonical_json
 from .intervals import zeta_box
-from .numtheory import is_prime
+from .numtheory import is_prime, prime_factors
 from .replay import CheckFailure
 from .spectrum import poly_deriv, poly_divmod, poly_eval, poly_gcd, poly_mul
 from .topology import POINTS
@@ -150,7 +150,7 @@ class _Modular:
     """phi: Q(zeta_M) -> F_p, zeta_M -> w (on elements whose denominators are prime to p)."""
 
     def __init__(self, p, w, M):
-        primes = [q for q in range(2, M + 1) if M % q == 0 and all(q % t for t in range(2, q))]
+        primes = prime_factors(M)
         self.valid = (isinstance(p, int) and isinstance(w, int) and is_prime(p) and p % M == 1
                       and pow(w, M, p) == 1 and all(pow(w, M // q, p) != 1 for q in primes))
         self.p, self.powers = p, [pow(w, k, p) for k in range(M)] if self.valid else []

@@ -59,9 +59,10 @@ from math import ceil
 
 from flint import acb, acb_poly, arb, ctx, fmpq, fmpz, nmod_poly
 
+from .blocks import dependency_pieces
 from .conditions import Claim, condition_name, reality_claim, table3
 from .encode import ball, cball, exact
-from .numtheory import is_prime
+from .numtheory import is_prime, prime_factors
 from .topology import POINTS
 
 __all__ = ["analyse_spectrum", "block_spectrum", "SpectrumResult", "BlockSpectrum", "ExactRoot",
@@ -246,7 +247,7 @@ def modular_image(M):
     while not (fmpz(k * M + 1).is_prime() and is_prime(k * M + 1)):
         k += 1
     p = k * M + 1
-    primes = [q for q in range(2, M + 1) if M % q == 0 and all(q % r for r in range(2, q))]
+    primes = prime_factors(M)
     a = 2
     while True:
         w = pow(a, (p - 1) // M, p)
@@ -598,38 +599,6 @@ class ConjFactor:
 # ------------------------------------------------------------------------------------------
 # Block spectrum
 # ------------------------------------------------------------------------------------------
-def _tarjan(adj):
-    n = len(adj)
-    index, low, on_stack, stack, out = [None] * n, [0] * n, [False] * n, [], []
-    counter = [0]
-
-    def visit(v):
-        index[v] = low[v] = counter[0]
-        counter[0] += 1
-        stack.append(v)
-        on_stack[v] = True
-        for w in adj[v]:
-            if index[w] is None:
-                visit(w)
-                low[v] = min(low[v], low[w])
-            elif on_stack[w]:
-                low[v] = min(low[v], index[w])
-        if low[v] == index[v]:
-            comp = []
-            while True:
-                w = stack.pop()
-                on_stack[w] = False
-                comp.append(w)
-                if w == v:
-                    break
-            out.append(sorted(comp))
-
-    for v in range(n):
-        if index[v] is None:
-            visit(v)
-    return out  # reverse topological order of the condensation: dependencies first
-
-
 def _label(piece):
     name = _NAMED.get(frozenset(piece))
     return name or "{" + ", ".join(_POINT_OF[i] for i in piece) + "}"
@@ -703,7 +672,7 @@ def block_spectrum(block, max_prec=2048):
     F, n = block.field, block.size()
     rows = block.rows
     adj = [[j for j in range(n) if not rows[i][j].is_zero()] for i in range(n)]
-    pieces = _tarjan(adj)
+    pieces = dependency_pieces(block)
     where = {}
     for k, piece in enumerate(pieces):
         for i in piece:
