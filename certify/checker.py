@@ -19,7 +19,6 @@ It does not trust: any number, multiplicity, ball or tree written in the certifi
 """
 
 import contextlib
-import json
 import sys
 from fractions import Fraction
 from pathlib import Path

@@ -15,11 +15,11 @@ True
 from contextlib import contextmanager
 from fractions import Fraction
 from functools import lru_cache
-from math import isqrt
+from math import ceil, floor, isqrt
 
 from mpmath import iv
 
-__all__ = ["Box", "zeta_box", "enclose", "real_interval", "sqrt_upper", "PRECISIONS"]
+__all__ = ["Box", "zeta_box", "enclose", "enclose_grid", "real_interval", "sqrt_upper", "PRECISIONS"]
 
 PRECISIONS = (64, 128, 256, 512, 1024, 2048)
 
@@ -153,6 +153,13 @@ def enclose(x, prec=128):
             re_lo, re_hi, im_lo, im_hi = re_lo + n * b, re_hi + n * a, im_lo + n * d, im_hi + n * c
     scale = D << prec
     return Box((Fraction(re_lo, scale), Fraction(re_hi, scale)), (Fraction(im_lo, scale), Fraction(im_hi, scale)))
+
+
+def enclose_grid(x, P):
+    """Integers (re_lo, re_hi, im_lo, im_hi) with x in [re_lo, re_hi] 2^-P + i [im_lo, im_hi] 2^-P:
+    :func:`enclose` at P + 8 bits, rounded outward to the grid 2^-P."""
+    box, s = enclose(x, P + 8), 1 << P
+    return floor(box.re[0] * s), ceil(box.re[1] * s), floor(box.im[0] * s), ceil(box.im[1] * s)
 
 
 def real_interval(x):

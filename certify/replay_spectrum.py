@@ -4,7 +4,7 @@ of :mod:`certify.spectrum`), without searching and without trusting any recorded
 Trusted: the model (blocks recomputed by :func:`certify.blocks.fourier_block` through
 ``Replay.block``), the exact field :mod:`certify.field`, the exact polynomial helpers of
 :mod:`certify.spectrum` (``poly_mul``, ``poly_divmod``, ``poly_eval``, ``poly_gcd``, ``poly_deriv``),
-mpmath's interval ``iv`` (through :func:`certify.intervals.zeta_box`) and Smith's theorem.  No
+mpmath's interval ``iv`` (through :func:`certify.intervals.enclose_grid`) and Smith's theorem.  No
 python-flint ball arithmetic (arb/acb) or modular polynomial (nmod) is used, not even indirectly
 through the field's ``to_acb``/``sign``; no float decides anything.
 
@@ -58,11 +58,10 @@ dominance proves the choice.  A mismatch raises :class:`certify.replay.CheckFail
 """
 
 from fractions import Fraction
-from functools import lru_cache
-from math import ceil, floor, gcd, isqrt
+from math import isqrt
 
 from .encode import canonical_json
-from .intervals import zeta_box
+from .intervals import enclose_grid
 from .numtheory import is_prime, prime_factors
 from .replay import CheckFailure
 from .spectrum import poly_deriv, poly_divmod, poly_eval, poly_gcd, poly_mul
@@ -138,7 +137,7 @@ def _sign(v, name):
         return 0
     P = 128
     while P <= MAX_PREC:
-        lo, hi, _, _ = _enclose_fixed(v, P)
+        lo, hi, _, _ = enclose_grid(v, P)
         if lo > 0 or hi < 0:
             return 1 if lo > 0 else -1
         P *= 2
@@ -193,32 +192,6 @@ def _coprime(mod, f, g):
 
 
 # ------------------------------------------------------------------------ Smith discs (intervals, no flint)
-@lru_cache(maxsize=None)
-def _zeta_fixed(k, M, P):
-    """Integers (cl, ch, sl, sh) with cos(2 pi k/M) in [cl, ch] 2^-P and sin in [sl, sh] 2^-P."""
-    if k == 0:
-        return 1 << P, 1 << P, 0, 0
-    b, s = zeta_box(k, M, P + 8), 1 << P
-    return floor(b.re[0] * s), ceil(b.re[1] * s), floor(b.im[0] * s), ceil(b.im[1] * s)
-
-
-def _enclose_fixed(x, P):
-    """(rl, rh, il, ih): integers with x in [rl, rh] 2^-P + i [il, ih] 2^-P (rounded outward)."""
-    coeffs = x.coefficients()
-    D = 1
-    for q in coeffs:
-        D = D * q.denominator // gcd(D, q.denominator)
-    rl = rh = il = ih = 0
-    for k, q in enumerate(coeffs):
-        if q:
-            n = q.numerator * (D // q.denominator)
-            cl, ch, sl, sh = _zeta_fixed(k, x.field.M, P)
-            if n < 0:
-                cl, ch, sl, sh = ch, cl, sh, sl
-            rl, rh, il, ih = rl + n * cl, rh + n * ch, il + n * sl, ih + n * sh
-    return rl // D, -(-rh // D), il // D, -(-ih // D)
-
-
 def _abs2_upper(boxes, x, y, P):
     """An upper bound of |f(x + iy)|^2 for the monic f with coefficient enclosures ``boxes`` (scale
     2^-P, lowest first) and dyadic x, y: Horner in integers, rounded outward to 2^-P each step."""
@@ -248,7 +221,7 @@ def _smith_failure(coeffs, discs, prec):
                 return f"discs {i} and {j} are not disjoint"
     todo, P = list(range(d)), max(int(prec or 64), 64) + 64
     while todo and P <= MAX_PREC:
-        boxes = [_enclose_fixed(c, P) for c in coeffs]
+        boxes = [enclose_grid(c, P) for c in coeffs]
         still = []
         for i in todo:
             den = Fraction(1)
@@ -307,7 +280,7 @@ class _Factor:
             if c.is_rational():
                 total += abs(c.to_fraction())
             else:
-                rl, rh, il, ih = _enclose_fixed(c, 256)
+                rl, rh, il, ih = enclose_grid(c, 256)
                 total += Fraction(isqrt(max(-rl, rh) ** 2 + max(-il, ih) ** 2) + 1, 1 << 256)
         return total
 
@@ -590,7 +563,7 @@ def _in_disc(disc, x, y):
 def _size_guide(kind, obj):
     """An exact guide to the subdominant candidate when the certificate names none (c1 then fails)."""
     if kind == "exact":
-        return Fraction(_enclose_fixed(obj.value * obj.value.conj(), 128)[1], 1 << 128)
+        return Fraction(enclose_grid(obj.value * obj.value.conj(), 128)[1], 1 << 128)
     f, i = obj
     return f.cc[i] if f.ok else Fraction(0)
 
@@ -667,7 +640,7 @@ def _analyse(r, blocks, lam_record):
             if not v.is_real() or _sign(v, c1n) <= 0:
                 problems.append("not real positive")
             else:
-                lam = obj.q if obj.q is not None else tuple(Fraction(t, 1 << 512) for t in _enclose_fixed(v, 512)[:2])
+                lam = obj.q if obj.q is not None else tuple(Fraction(t, 1 << 512) for t in enclose_grid(v, 512)[:2])
             pm = sum(x.mult for x in blocks[nu2].roots if x.value == v.conj()) if v.is_real() else 0
             info["multiplicity_block_N-1"] = pm
             problems += ["partner multiplicity"] if pm != 1 else []

@@ -927,7 +927,6 @@ class _Analysis:
         self.w, self.N, self.spectra = weights, weights.N, spectra
         self.pending = set()
         self.inconclusive = []
-        N = self.N
         self.items = []   # (nu, key, kind, obj, multiplicity) over S^[N] (centre zero removed)
         for spec in spectra:
             removed = spec.nu == 0

@@ -4,7 +4,6 @@ from fractions import Fraction
 
 import pytest
 
-from certify.field import field
 from certify.scheme import SchemeError, load_scheme
 from helpers import PAPER_SCHEMES, write_variant
 
