@@ -19,20 +19,17 @@ import time
 from pathlib import Path
 
 from . import __version__
-from .blocks import fourier_blocks
-from .conditions import reality_claim, symmetry_claim, table3
-from .encode import canonical_json, content_hash, exact, text_hash
-from .regularity import check_regularity
+from .check.decisions import first_unproven, properties, regularity_skipped, regularity_verdict
+from .check.envelope import SCHEMA
+from .conditions import Claim, reality_claim, symmetry_claim, table3
+from .encode import exact
+from .model.blocks import fourier_blocks
+from .model.canonical import canonical_json, text_hash
+from .jacobian import check_jacobian, skipped_jacobian
+from .regularity import DEFAULT_MAX_NETS, check_regularity, skipped_regularity
 from .spectrum import analyse_spectrum
 
-__all__ = ["SCHEMA", "build_certificate", "certified_from", "certificate_text", "write_atomic_text",
-           "certificate_path", "read_certificate", "CertificateError"]
-
-SCHEMA = "certify-certificate/1"
-
-
-class CertificateError(ValueError):
-    """An unreadable or inconsistent certificate file (one-line message)."""
+__all__ = ["build_certificate", "certificate_text", "write_atomic_text", "certificate_path"]
 
 
 def _encode_value(v):
@@ -50,18 +47,13 @@ def _claim_json(claim):
             "result": claim.result, "reason": claim.reason, "values": _encode_value(claim.values)}
 
 
-def certified_from(results):
-    """(C1, certified) from claim results by name: what the summary may say (README).
+def build_certificate(scheme, N, max_depth=10, max_nets=DEFAULT_MAX_NETS):
+    """Prove what can be proven for the scheme at valence N; returns (content, seconds per stage).
 
-    C1 = convergence, the C1 spectrum and a regular characteristic map; certified (= bounded
-    curvature) = C1 and the bounded-curvature spectrum.  Only results that are exactly True count.
-    """
-    c1 = all(results[name] is True for name in ("convergence", "c1_spectrum", "regularity"))
-    return c1, c1 and results["bounded_curvature_spectrum"] is True
-
-
-def build_certificate(scheme, N, max_depth=10):
-    """Prove what can be proven for the scheme at valence N; returns (content, seconds per stage)."""
+    Options (recorded in ``options``): ``max_depth``, the depth cap of Condition 5.a's subdivision,
+    and ``max_nets``, its budget of nets per level (all 24 checks together;
+    :data:`certify.regularity.DEFAULT_MAX_NETS` by default, 1..:data:`certify.check.verify.MAX_NETS_OPTION`).
+    A cap that is hit makes condition_5a "inconclusive", and its reason names the option to raise."""
     timings = {}
     t0 = time.perf_counter()
     weights = scheme.weights(N)
@@ -78,14 +70,30 @@ def build_certificate(scheme, N, max_depth=10):
     timings["spectrum"] = time.perf_counter() - t0
 
     t0 = time.perf_counter()
-    regularity = check_regularity(weights, blocks[1], max_depth=max_depth)
+    skipped = regularity_skipped({c.name: c.result for c in spectrum.claims})
+    regularity = (skipped_regularity(skipped, max_depth) if skipped
+                  else check_regularity(weights, blocks[1], max_depth=max_depth, max_nets=max_nets))
     timings["regularity"] = time.perf_counter() - t0
 
-    claims = [_claim_json(c) for c in conditions + [symmetry, real]]
-    claims += [_claim_json(c) for c in spectrum.claims]
-    claims += [_claim_json(c) for c in regularity.claims]
+    t0 = time.perf_counter()
+    jacobian, jacobian_data = (skipped_jacobian(skipped, max_depth) if skipped
+                               else check_jacobian(weights, regularity.eigenvector, max_depth=max_depth))
+    timings["jacobian"] = time.perf_counter() - t0
+
+    found = conditions + [symmetry, real] + spectrum.claims + regularity.claims + [jacobian]
+    results = {c.name: c.result for c in found}
+    reg_result, reg_values, reg_reason = regularity_verdict(results, N)
+    found.append(Claim("regularity", "regular characteristic map, Remark 5.3",
+                       "decision rule over the proven claims (certify.check.decisions.regularity_verdict)",
+                       reg_result, reg_values, reg_reason))
+    results["regularity"] = reg_result
+    claims = [_claim_json(c) for c in found]
     s, r = spectrum.summary, regularity.summary
-    c1, certified = certified_from({c.name: c.result for c in spectrum.claims + regularity.claims})
+    props = properties(results)
+    first = first_unproven(results, N)
+    reason = "" if first is None else f"{first}: " + next(c.reason for c in found if c.name == first)
+    if first == "regularity":            # the routes' own reasons, with their exact details
+        reason += "".join(f" [{c.name}: {c.reason}]" for c in found if c.name in ("condition_5a", "jacobian"))
     summary = {
         "scheme": scheme.name,
         "N": N,
@@ -98,11 +106,14 @@ def build_certificate(scheme, N, max_depth=10):
         "subdominant_multiplicity": s["subdominant_multiplicity"],
         "eta_multiplicity": s["eta_multiplicity"],
         "max_other_modulus": s["max_other_modulus"],
-        "regularity": {k: r[k] for k in ("max_depth", "leaves", "checks", "certified")},
-        "c1": c1,
-        "bounded_curvature": certified,
-        "certified": certified,
-        "reason": "; ".join(x for x in (s.get("reason", ""), r.get("reason", "")) if x),
+        "regularity": {"max_depth": r["max_depth"], "leaves": r["leaves"], "checks": r["checks"],
+                       "certified": reg_result is True, "route": reg_values["route"],
+                       "jacobian_max_depth": jacobian.values.get("max_depth", 0),
+                       "jacobian_leaves": jacobian.values.get("leaves", 0)},
+        "c1": props["c1"],
+        "bounded_curvature": props["bounded_curvature"],
+        "certified": props["certified"],
+        "reason": reason,
     }
     content = {
         "schema": SCHEMA,
@@ -110,7 +121,7 @@ def build_certificate(scheme, N, max_depth=10):
         "scheme": {"name": scheme.name, "title": scheme.title, "reference": scheme.reference,
                    "sha256": scheme.sha256(), "definition": scheme.data},
         "N": N,
-        "options": {"max_depth": max_depth},
+        "options": {"max_depth": max_depth, "max_nets": max_nets},
         "field": {"M": weights.field.M},
         "weights": {"alpha": [exact(w) for w in weights.values["alpha"]],
                     "beta": [exact(w) for w in weights.values["beta"]],
@@ -119,6 +130,7 @@ def build_certificate(scheme, N, max_depth=10):
         "claims": claims,
         "spectrum": spectrum.data,
         "regularity": regularity.data,
+        "jacobian": jacobian_data,
         "summary": summary,
     }
     return content, timings
@@ -154,24 +166,3 @@ def certificate_text(content, timings):
     run = {"date": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()),
            "seconds": {k: round(v, 4) for k, v in timings.items()}}
     return f'{{"certificate":{canonical},"content_sha256":"{text_hash(canonical)}","run":{canonical_json(run)}}}\n'
-
-
-def read_certificate(path):
-    """Load a certificate file and check its envelope and content hash; raises CertificateError."""
-    path = Path(path)
-    try:
-        raw = path.read_bytes()
-    except OSError as exc:
-        raise CertificateError(f"{path}: cannot read ({exc.strerror or exc})") from None
-    try:
-        doc = json.loads(raw.decode("utf-8"))
-    except (json.JSONDecodeError, UnicodeDecodeError) as exc:
-        raise CertificateError(f"{path}: not a JSON file (truncated or corrupted): {exc}") from None
-    if not isinstance(doc, dict) or not isinstance(doc.get("certificate"), dict):
-        raise CertificateError(f"{path}: not a certify certificate (no 'certificate' object)")
-    content = doc["certificate"]
-    if content.get("schema") != SCHEMA:
-        raise CertificateError(f"{path}: unknown schema {content.get('schema')!r} (expected {SCHEMA})")
-    if doc.get("content_sha256") != content_hash(content):
-        raise CertificateError(f"{path}: content_sha256 does not match the content (the file was edited or corrupted)")
-    return doc

@@ -1,23 +1,38 @@
-"""The command line: ``certify --scheme NAME --N 3..50`` and ``certify verify PATH...``.
+"""The command line.
 
-Exit codes: 0 every requested valence certified (or every certificate verified),
-1 some valence not certified (or some certificate rejected), 2 bad input (one-line error).
+    certify --scheme NAME --N 3..50 [--out DIR] [--jobs J] [--max-depth D] [--force] [--json] [--executor E]
+    certify verify PATH... [-v] [--schemes DIR | --scheme FILE] [--strict] [--jobs J] [--executor E]
+    certify diff OLD NEW [--json]
+    certify check --scheme FILE_OR_NAME --N ... --against DIR [--json]
+    certify report DIR [--format md|tex|csv|json|html] [-o FILE]
+    certify plot CERTIFICATE_OR_DIR --kind charmap|spectrum|quadtree|trends -o FILE
+    certify --version
+
+Exit codes: 0 every requested valence certified (every certificate verified; nothing regressed),
+1 some valence not certified (some certificate rejected; something regressed), 2 bad input (a
+one-line error; for a valence whose weights cannot be evaluated the other valences still run).
 """
 
 import argparse
-import contextlib
+import json
 import signal
 import sys
+import tempfile
 import time
 from pathlib import Path
 
-from .archive import existing_matches, remove_stale_temporaries, write_index
+from . import __version__
+from .archive import existing_certificate, remove_stale_temporaries, weight_changes, write_index
+from .regularity import DEFAULT_MAX_NETS
 from .certificate import build_certificate, certificate_path, certificate_text, write_atomic_text
-from .checker import verify_paths
-from .parallel import process_pool
-from .scheme import SchemeError, available_schemes, load_scheme
+from .check.errors import CheckFailure
+from .check.verify import MAX_DEPTH_OPTION, collect, verify_content, verify_paths
+from .executor import (ExecutorError, ExecutorSpec, Lost, check_available, map_unordered, open_executor,
+                       parse_executor)
+from .frontier import FrontierError
+from .model.scheme import MAX_VALENCE, SchemeError, available_schemes, load_scheme, scheme_from_data
 
-__all__ = ["main", "parse_valences"]
+__all__ = ["main", "parse_valences", "format_table", "run_valences"]
 
 
 class UsageError(ValueError):
@@ -25,7 +40,7 @@ class UsageError(ValueError):
 
 
 def parse_valences(text):
-    """'3..50', '3,5,7' or a mix ('3..6,10') -> sorted list of distinct integers.
+    """'3..50', '3,5,7' or a mix ('3..6,10') -> sorted list of distinct integers in 3..MAX_VALENCE.
 
     >>> parse_valences("3..6,10")
     [3, 4, 5, 6, 10]
@@ -37,43 +52,91 @@ def parse_valences(text):
             if ".." in part:
                 a, b = part.split("..")
                 lo, hi = int(a), int(b)
-                if lo > hi:
-                    raise UsageError(f"--N: empty range {part!r}")
-                out.update(range(lo, hi + 1))
             else:
-                out.add(int(part))
+                lo = hi = int(part)
         except ValueError:
             raise UsageError(f"--N: cannot read {part!r} (use a..b or a,b,c)") from None
-    bad = sorted(n for n in out if n < 3)
-    if bad:
-        raise UsageError(f"--N: valence {bad[0]} < 3 is not a valence of a closed quad mesh")
+        if lo > hi:
+            raise UsageError(f"--N: empty range {part!r} ({lo} > {hi})")
+        if lo < 3:
+            raise UsageError(f"--N: valence {lo} < 3 is not a valence of a closed quad mesh")
+        if hi > MAX_VALENCE:
+            raise UsageError(f"--N: valence {hi} exceeds the limit {MAX_VALENCE}")
+        out.update(range(lo, hi + 1))
     return sorted(out)
 
+
+# ------------------------------------------------------------------------ work (in worker processes)
 
 _LOADED = {}  # scheme path -> Scheme, filled before the workers fork (they inherit its weights)
 
 
-def _work(task):
-    path, N, max_depth, out_dir = task
-    scheme = _LOADED.get(path) or load_scheme(path)
+def _scheme_of(path):
+    return _LOADED.get(path) or load_scheme(path)
+
+
+def _certify(scheme, N, max_depth, existing):
+    """(how, summary, seconds, claims, text) for one valence: the existing certificate's content if the
+    checker replays it (text None), else a new certificate (text = the file to write)."""
     t0 = time.perf_counter()
+    if existing is not None:
+        try:
+            _, summary = verify_content(existing)
+            return "replayed", summary, time.perf_counter() - t0, existing["claims"], None
+        except CheckFailure:
+            pass                    # an existing certificate that does not replay is recomputed
     content, timings = build_certificate(scheme, N, max_depth)
     timings["total"] = time.perf_counter() - t0
-    write_atomic_text(certificate_path(out_dir, scheme.name, N), certificate_text(content, timings))
-    return scheme.name, N, content["summary"], timings["total"]
+    return "computed", content["summary"], timings["total"], content["claims"], certificate_text(content, timings)
+
+
+def _work(task):
+    """('computed' | 'replayed', scheme name, N, summary, seconds, claims) for one valence.
+
+    The local executor: the worker reads the existing certificate and writes the new one itself
+    (atomically, :func:`certify.certificate.write_atomic_text`)."""
+    kind, path, N, max_depth, out_dir = task
+    scheme = _scheme_of(path)
+    target = certificate_path(out_dir, scheme.name, N)
+    existing = existing_certificate(target) if kind == "replay" else None
+    how, summary, seconds, claims, text = _certify(scheme, N, max_depth, existing)
+    if text is not None:
+        write_atomic_text(target, text)
+    return how, scheme.name, N, summary, seconds, claims
+
+
+def _ship_valence(task):
+    """The Dask payload of a task, made in the client: the scheme definition and, for a replay, the
+    existing certificate's content (workers need no access to the scheme file or to --out)."""
+    kind, path, N, max_depth, out_dir = task
+    scheme = _scheme_of(path)
+    existing = existing_certificate(certificate_path(out_dir, scheme.name, N)) if kind == "replay" else None
+    return path, scheme.data, N, max_depth, existing
+
+
+def _work_remote(payload):
+    """:func:`_work` on a Dask worker: the same computation (:func:`_certify`), but the certificate's text
+    is returned and the client writes it (atomically, like the local executor), so a worker that dies
+    mid-task leaves no file at all."""
+    path, data, N, max_depth, existing = payload
+    scheme = scheme_from_data(data, path)
+    how, summary, seconds, claims, text = _certify(scheme, N, max_depth, existing)
+    return how, scheme.name, N, summary, seconds, claims, text
 
 
 class Progress:
-    """A progress bar on a terminal, plain lines otherwise (on stderr)."""
+    """A progress bar on a terminal, plain lines otherwise; silent without a stream."""
 
     def __init__(self, total, stream=None):
-        self.total, self.done, self.stream = total, 0, stream or sys.stderr
-        self.tty = self.stream.isatty()
+        self.total, self.done, self.stream = total, 0, stream
+        self.tty = stream is not None and stream.isatty()
 
-    def step(self, name, N, summary, seconds, cached):
+    def step(self, name, N, summary, seconds, replayed):
         self.done += 1
+        if self.stream is None:
+            return
         status = "certified" if summary["certified"] else "NOT certified"
-        how = "cached" if cached else f"{seconds:.2f} s"
+        how = f"replayed, {seconds:.2f} s" if replayed else f"{seconds:.2f} s"
         if self.tty:
             width = 30
             filled = width * self.done // self.total
@@ -86,36 +149,66 @@ class Progress:
         self.stream.flush()
 
 
+# ------------------------------------------------------------------------ the table
+
+
 def _mark(value):
     return "yes" if value else "NO"
 
 
+def _condition4_mark(claims):
+    """yes / NO / 'n/a nu=N/2' (the sigma form of Condition 4 does not exist at nu = N/2 only)."""
+    c4 = next((c for c in claims if c["name"].startswith("4.")), None)
+    if c4 is None:
+        return "?"
+    if c4["result"] is True:
+        return "yes"
+    per_nu = set(c4.get("values", {}).get("per_nu", {}).values())
+    return "n/a nu=N/2" if per_nu == {"holds", "undefined"} else "NO"
+
+
+_ROUTE = {"both": "5.a + J", "condition_5a": "5.a", "jacobian": "J", "none": "-"}
+
+
 def format_table(rows):
-    """The per-valence table of results (rows: (scheme, N, summary))."""
+    """The per-valence table of results (rows: (scheme, N, summary, claims, how))."""
     head = ("scheme", "N", "T3 1-3", "4", "sym", "lambda", "m", "m(1/4)", "max|other|",
-            "5.a depth", "leaves", "C1", "curv", "status")
+            "5.a depth", "leaves", "J depth", "regular by", "C1", "curv", "status")
     lines = []
-    for name, N, s in rows:
+    for name, N, s, claims, how in rows:
         c = s["conditions"]
         first = all(v for k, v in c.items() if not k.startswith("4"))
-        fourth = next(v for k, v in c.items() if k.startswith("4"))
         reg = s["regularity"]
-        lines.append((name, str(N), _mark(first), _mark(fourth), _mark(s["symmetry"]), s["subdominant"],
+        status = "certified" if s["certified"] else "not certified: " + s["reason"]
+        lines.append((name, str(N), _mark(first), _condition4_mark(claims), _mark(s["symmetry"]), s["subdominant"],
                       str(s["subdominant_multiplicity"]), str(s["eta_multiplicity"]),
                       s["max_other_modulus"], str(reg["max_depth"]), str(reg["leaves"]),
-                      _mark(s["c1"]), _mark(s["bounded_curvature"]),
-                      "certified" if s["certified"] else "not certified: " + s["reason"]))
+                      str(reg.get("jacobian_max_depth", "-")), _ROUTE.get(reg.get("route"), "-"),
+                      _mark(s["c1"]), _mark(s["bounded_curvature"]), f"{status} ({how})"))
     widths = [max(len(r[i]) for r in lines + [head]) for i in range(len(head) - 1)]
     fmt = "  ".join(f"{{:<{w}}}" for w in widths) + "  {}"
     return "\n".join([fmt.format(*head)] + [fmt.format(*r) for r in lines])
 
 
-def run(args):
-    valences = parse_valences(args.N)
-    names = available_schemes() if args.scheme == "all" else [args.scheme]
-    schemes = [load_scheme(n) for n in names]
-    _LOADED.update((scheme.path, scheme) for scheme in schemes)
-    tasks, rows, notes = [], [], []
+def _json_rows(rows, errors):
+    return {"tool": {"name": "certify", "version": __version__},
+            "valences": [{"scheme": name, "N": N, "how": how, "certified": s["certified"], "c1": s["c1"],
+                          "bounded_curvature": s["bounded_curvature"], "reason": s["reason"],
+                          "subdominant": s["subdominant"], "max_other_modulus": s["max_other_modulus"],
+                          "eta_multiplicity": s["eta_multiplicity"], "regularity": s["regularity"]}
+                         for name, N, s, claims, how in rows],
+            "errors": errors}
+
+
+# ------------------------------------------------------------------------ the main job
+
+
+def _plan(schemes, valences, args, notes, errors):
+    """The tasks of a run: ('compute' | 'replay', path, N, max_depth, out) per defined valence.
+
+    Raises UsageError if an existing certificate of the same scheme name was made from another
+    definition (unless --force)."""
+    tasks = []
     for scheme in schemes:
         for N in valences:
             if N == 4 and 4 not in scheme.explicit_valences():
@@ -124,71 +217,292 @@ def run(args):
             if not scheme.defines(N):
                 notes.append(f"{scheme.name}: no weights for N = {N}; skipped")
                 continue
-            degree = scheme.weights(N).field.degree  # fail fast on a bad weight, before any file is written
+            try:
+                degree = scheme.weights(N).field.degree   # a bad weight is found here, before any file is written
+            except SchemeError as exc:
+                errors.append(str(exc))
+                continue
             path = certificate_path(args.out, scheme.name, N)
-            cached = None if args.force else existing_matches(path, scheme, N, args.max_depth)
-            if cached is not None:
-                rows.append((scheme.name, N, cached))
-            else:
-                tasks.append((degree * N, (scheme.path, N, args.max_depth, args.out)))
-    tasks = [task for _, task in sorted(tasks, key=lambda t: -t[0])]  # costly valences first: balanced jobs
-    for note in notes:
-        print(f"note: {note}", file=sys.stderr)
+            existing = None if args.force else existing_certificate(path)
+            kind = "compute"
+            if existing is not None:
+                if existing.get("scheme", {}).get("sha256") != scheme.sha256():
+                    raise UsageError(_overwrite_message(path, existing, scheme, N))
+                if (existing.get("tool", {}).get("version") == __version__ and existing.get("N") == N
+                        and existing.get("options") == {"max_depth": args.max_depth, "max_nets": DEFAULT_MAX_NETS}):
+                    kind = "replay"
+            tasks.append((degree * N, (kind, scheme.path, N, args.max_depth, args.out)))
+    return [task for _, task in sorted(tasks, key=lambda t: -t[0])]   # costly valences first: balanced jobs
+
+
+def _overwrite_message(path, existing, scheme, N):
+    """Refusal to overwrite a certificate of the same scheme name made from another definition."""
+    changes = weight_changes(existing, scheme.weights(N))
+    what = ", ".join(changes[:4]) + (f" and {len(changes) - 4} more" if len(changes) > 4 else "") if changes \
+        else "the definition differs (weights at this N unchanged)"
+    return (f"{path} holds a certificate of scheme {scheme.name!r} from another definition ({what}); "
+            f"use --out DIR for a new folder, `certify check --against {Path(path).parent.parent}` to compare, "
+            f"or --force to overwrite")
+
+
+def _prepare_folders(schemes, out, need_write):
     for scheme in schemes:
-        folder = Path(args.out) / scheme.name
+        folder = Path(out) / scheme.name
+        if not need_write:
+            continue
         try:
             folder.mkdir(parents=True, exist_ok=True)
         except OSError as exc:
             raise UsageError(f"--out: cannot create {folder} ({exc.strerror or exc})") from None
         remove_stale_temporaries(folder)
-    if not tasks and not rows:
-        raise UsageError("nothing to do: no requested valence is defined by the scheme")
-    progress = Progress(len(tasks) + len(rows))
-    for name, N, summary in rows:
-        progress.step(name, N, summary, 0.0, True)
-    t0 = time.perf_counter()
-    parallel = args.jobs > 1 and len(tasks) > 1
-    with process_pool(args.jobs) if parallel else contextlib.nullcontext() as pool:
-        for name, N, summary, seconds in (pool.imap_unordered(_work, tasks) if parallel else map(_work, tasks)):
-            rows.append((name, N, summary))
-            progress.step(name, N, summary, seconds, False)
-    wall = time.perf_counter() - t0
-    write_index(args.out, [scheme.name for scheme in schemes])
+
+
+def run_valences(schemes, valences, out, jobs=1, max_depth=10, force=False, progress_stream=None,
+                 executor="local"):
+    """Certify (or replay) every valence of every scheme into ``out``; returns (rows, notes, errors,
+    computed, wall seconds).  rows: (scheme, N, summary, claims, "computed" | "replayed").
+
+    ``executor``: 'local' (a pool of ``jobs`` processes), 'dask', 'dask://HOST:PORT' or an
+    :class:`certify.executor.ExecutorSpec`.  With Dask the plan, the replay decision, the progress
+    and the writing of every file happen here as with the local pool; the workers compute
+    (:func:`_work_remote`) and the client writes each returned certificate atomically.  A valence whose
+    Dask workers died is an error ("no certificate written"), the others are kept."""
+    spec = executor if isinstance(executor, ExecutorSpec) else parse_executor(executor, jobs)
+    args = argparse.Namespace(out=out, jobs=jobs, max_depth=max_depth, force=force)
+    _LOADED.update((scheme.path, scheme) for scheme in schemes)
+    notes, errors = [], []
+    tasks = _plan(schemes, valences, args, notes, errors)
+    if not tasks and not errors:
+        raise UsageError("nothing to do: " + ("; ".join(notes) or "no requested valence is defined by the scheme"))
+    _prepare_folders(schemes, out, any(t[0] == "compute" for t in tasks))
+    progress = Progress(len(tasks), progress_stream)
+    rows, computed = [], 0
+    with open_executor(spec) as client:
+        t0 = time.perf_counter()       # the executor's start-up (a Dask cluster: seconds) is not counted
+        fn = _work if spec.local else _work_remote
+        for i, outcome in map_unordered(fn, tasks, spec, client, ship=_ship_valence,
+                                        key=lambda t: f"{Path(t[1]).stem}-N{t[2]}"):
+            if isinstance(outcome, Lost):
+                _, path, N, _, _ = tasks[i]
+                errors.append(f"{_scheme_of(path).name} N={N}: {outcome.reason}; no certificate written")
+                continue
+            how, name, N, summary, seconds, claims, *text = outcome
+            if text and text[0] is not None:            # Dask: the client writes what the worker computed
+                write_atomic_text(certificate_path(out, name, N), text[0])
+            rows.append((name, N, summary, claims, how))
+            computed += how == "computed"
+            progress.step(name, N, summary, seconds, how == "replayed")
+    if computed:
+        write_index(out, sorted({name for name, _, _, _, how in rows if how == "computed"}))
     rows.sort(key=lambda r: (r[0], r[1]))
-    print(format_table(rows))
+    return rows, notes, errors, computed, time.perf_counter() - t0
+
+
+def run(args):
+    spec = check_available(parse_executor(args.executor, args.jobs))
+    valences = parse_valences(args.N)
+    names = available_schemes() if args.scheme == "all" else [args.scheme]
+    schemes = [load_scheme(n) for n in names]
+    rows, notes, errors, computed, wall = run_valences(
+        schemes, valences, args.out, args.jobs, args.max_depth, args.force, sys.stderr, spec)
+    for note in notes:
+        print(f"note: {note}", file=sys.stderr)
+    for error in errors:
+        print(f"certify: error: {error} (valence skipped)", file=sys.stderr)
     ok = sum(1 for r in rows if r[2]["certified"])
-    print(f"\n{ok} of {len(rows)} valences certified; {len(tasks)} computed in {wall:.1f} s "
-          f"with {args.jobs} job(s), {len(rows) - len(tasks)} unchanged")
-    return 0 if ok == len(rows) else 1
+    if args.json:
+        print(json.dumps(_json_rows(rows, errors), indent=1, sort_keys=True))
+    else:
+        print(format_table(rows))
+        print(f"\n{ok} of {len(rows)} valences certified; {computed} computed in {wall:.1f} s "
+              f"with {spec.describe()}, {len(rows) - computed} replayed from existing certificates by the checker")
+    return 2 if errors else (0 if ok == len(rows) else 1)
+
+
+def run_check(args):
+    """certify check: re-certify into a temporary folder, then diff against --against (never touched)."""
+    from .diff import diff_paths
+    against = Path(args.against)
+    if not against.is_dir():
+        raise UsageError(f"--against: {against} is not a folder of certificates")
+    spec = check_available(parse_executor(args.executor, args.jobs))
+    valences = parse_valences(args.N)
+    scheme = load_scheme(args.scheme)
+    with tempfile.TemporaryDirectory(prefix="certify-check-") as tmp:
+        new, old = Path(tmp) / "new", Path(tmp) / "old" / scheme.name
+        rows, notes, errors, computed, wall = run_valences([scheme], valences, new, args.jobs, args.max_depth,
+                                                           True, sys.stderr, spec)
+        for error in errors:
+            print(f"certify: error: {error} (valence skipped)", file=sys.stderr)
+        old.mkdir(parents=True)
+        for _, N, _, _, _ in rows:        # the certificates of DIR for the valences re-certified (read only)
+            source = certificate_path(against, scheme.name, N)
+            if source.is_file():
+                (old / source.name).symlink_to(source.resolve())
+        result = diff_paths(old, new / scheme.name)
+        text = result.to_json() if args.json else result.text()
+        text = text.replace(str(old), str(against / scheme.name)).replace(str(new / scheme.name),
+                                                                          f"{scheme.path} (re-certified)")
+    print(text)
+    return 2 if errors else (1 if result.regressed else 0)
 
 
 def run_verify(args):
     if args.jobs < 1:
         raise UsageError("--jobs must be >= 1")
-    return verify_paths(args.paths, verbose=args.verbose, schemes_dir=args.schemes, jobs=args.jobs)
+    if args.scheme and args.schemes:
+        raise UsageError("give --scheme FILE or --schemes DIR, not both")
+    spec = check_available(parse_executor(args.executor, args.jobs))
+    if spec.local:
+        return verify_paths(args.paths, verbose=args.verbose, schemes_dir=args.schemes, jobs=args.jobs,
+                            scheme_file=args.scheme, strict=args.strict)
+    return _verify_dask(args, spec)
+
+
+def _read_bounded(path, limit):
+    """The bytes of path if it is a file of at most limit bytes, else None."""
+    try:
+        with Path(path).open("rb") as handle:
+            data = handle.read(limit + 1)
+    except OSError:
+        return None
+    return data if len(data) <= limit else None
+
+
+def _shippable(path):
+    """A file the Dask executor sends to a worker: a regular file within the checker's size bound (any other
+    path is verified by the client itself, where the checker's own bounds fail it fast)."""
+    from .check.envelope import MAX_FILE_BYTES
+    try:
+        return path.is_file() and path.stat().st_size <= MAX_FILE_BYTES
+    except OSError:
+        return False
+
+
+def _ship_certificate(path, args):
+    """The Dask payload of one certificate file: its bytes (read here, in the client), the scheme file it is
+    compared with (bytes, or None if there is none) and the options."""
+    from .check.envelope import MAX_FILE_BYTES
+    from .model.scheme import MAX_SCHEME_BYTES, SCHEMES_DIR
+    scheme_path = Path(args.scheme) if args.scheme else Path(args.schemes or SCHEMES_DIR) / f"{path.parent.name}.toml"
+    return (path.parent.name, path.name, _read_bounded(path, MAX_FILE_BYTES), str(path), str(scheme_path),
+            _read_bounded(scheme_path, MAX_SCHEME_BYTES + 1) if scheme_path.is_file() else None, bool(args.scheme),
+            args.verbose, args.strict)
+
+
+def _verify_remote(payload):
+    """:func:`certify.check.verify._verify_one` on a Dask worker, on a private copy of the shipped files:
+    ``<tmp>/c/<folder>/<file>`` (the folder and file names are what the checker's place check reads) and
+    the scheme file; the lines name the client's paths."""
+    from .check.verify import _verify_one
+    folder, name, data, original, scheme_original, scheme, is_file, verbose, strict = payload
+    if data is None:
+        return False, [f"FAIL {original}: the file could not be read or changed size while it was sent to Dask"]
+    with tempfile.TemporaryDirectory(prefix="certify-verify-") as tmp:
+        cert = Path(tmp) / "c" / folder / name
+        cert.parent.mkdir(parents=True)
+        cert.write_bytes(data)
+        schemes = Path(tmp) / "s"
+        schemes.mkdir()
+        scheme_copy = schemes / (Path(scheme_original).name if is_file else f"{folder}.toml")
+        if scheme is not None:
+            scheme_copy.write_bytes(scheme)
+        ok, lines = _verify_one((cert, None if is_file else schemes, verbose, scheme_copy if is_file else None,
+                                 strict))
+    return ok, [line.replace(str(cert), original).replace(str(scheme_copy), scheme_original) for line in lines]
+
+
+def _verify_dask(args, spec):
+    """certify verify through Dask: the same lines, in the same (file) order, as the local executor."""
+    from .check.verify import _verify_one
+    out = sys.stdout
+    files = collect(args.paths)
+    if not files:
+        print("certify verify: no certificate files found", file=sys.stderr)
+        return 2
+    results, shipped = [None] * len(files), []
+    for i, path in enumerate(files):
+        if _shippable(path):
+            shipped.append(i)
+        else:                        # the checker's own (fast) failure, here
+            results[i] = _verify_one((path, args.schemes, args.verbose, args.scheme, args.strict))
+    printed = bad = 0
+
+    def flush():
+        nonlocal printed, bad
+        while printed < len(files) and results[printed] is not None:
+            ok, lines = results[printed]
+            bad += not ok
+            for line in lines:
+                print(line, file=out)
+            printed += 1
+
+    with open_executor(spec) as client:
+        for j, outcome in map_unordered(_verify_remote, shipped, spec, client,
+                                        ship=lambda i: _ship_certificate(files[i], args),
+                                        key=lambda i: f"verify-{files[i].parent.name}-{files[i].stem}"):
+            i = shipped[j]
+            if isinstance(outcome, Lost):
+                outcome = (False, [f"FAIL {files[i]}: not verified: {outcome.reason}"])
+            results[i] = outcome
+            flush()
+    flush()
+    print(f"{len(files) - bad} of {len(files)} certificates verified", file=out)
+    return 0 if bad == 0 else 1
+
+
+# ------------------------------------------------------------------------ parsers
+
+
+EXECUTOR_HELP = ("where the tasks run: local (default: --jobs processes), dask (a local Dask cluster of --jobs "
+                 "workers on 127.0.0.1) or dask://HOST:PORT (an existing Dask scheduler); Dask needs "
+                 "pip install 'certify[dask]'")
 
 
 def _parser():
     p = argparse.ArgumentParser(prog="certify", description=(
-        "Prove Table 3, the spectrum and Condition 5.a of Novara-Romani (CAGD 2015) for a scheme, "
-        "and write one certificate per valence. `certify verify PATH...` replays certificates."))
+        "Prove Table 3, the spectrum and Condition 5.a of Novara-Romani (CAGD 2015) for a scheme, and write "
+        "one certificate per valence. Subcommands: verify, diff, check, report, plot, frontier "
+        "(certify SUBCOMMAND -h)."))
+    p.add_argument("--version", action="version", version=f"certify {__version__}")
     p.add_argument("--scheme", required=True, help="a name in schemes/ (or 'all') or a path to a scheme file")
-    p.add_argument("--N", required=True, help="valences: a..b, a,b,c or a mix")
+    p.add_argument("--N", required=True, help=f"valences: a..b, a,b,c or a mix (3 <= N <= {MAX_VALENCE})")
     p.add_argument("--out", default="certificates", help="output folder (default: certificates)")
     p.add_argument("--jobs", type=int, default=1, help="valences computed in parallel (default 1)")
     p.add_argument("--max-depth", type=int, default=10, help="subdivision depth cap for Condition 5.a")
-    p.add_argument("--force", action="store_true", help="recompute even if a matching certificate exists")
+    p.add_argument("--executor", default="local", help=EXECUTOR_HELP)
+    p.add_argument("--force", action="store_true",
+                   help="recompute even if a matching certificate exists (and overwrite one of another definition)")
+    p.add_argument("--json", action="store_true", help="a machine-readable summary on stdout instead of the table")
+    return p
+
+
+def _check_parser():
+    p = argparse.ArgumentParser(prog="certify check", description=(
+        "Re-certify a (possibly edited) scheme into a temporary folder and compare with existing certificates "
+        "(never modified). Exit 0: nothing certified became uncertified; 1: a regression; 2: bad input."))
+    p.add_argument("--scheme", required=True, help="a scheme name or file")
+    p.add_argument("--N", required=True, help="valences: a..b, a,b,c or a mix")
+    p.add_argument("--against", required=True, help="folder of certificates to compare with (e.g. certificates/)")
+    p.add_argument("--jobs", type=int, default=1)
+    p.add_argument("--max-depth", type=int, default=10)
+    p.add_argument("--executor", default="local", help=EXECUTOR_HELP)
+    p.add_argument("--json", action="store_true", help="the diff as JSON")
     return p
 
 
 def _verify_parser():
     p = argparse.ArgumentParser(prog="certify verify", description=(
         "Replay certificates without searching: exact claims in exact arithmetic, inequalities in an "
-        "interval arithmetic independent of python-flint."))
-    p.add_argument("paths", nargs="+", help="certificate files or folders")
+        "interval arithmetic independent of python-flint. Each certificate is verified against the scheme "
+        "definition it embeds; whether a scheme file of that name matches is reported."))
+    p.add_argument("paths", nargs="+", help="certificate files or folders (<folder>/<scheme>/NXXX.json)")
     p.add_argument("-v", "--verbose", action="store_true", help="one line per claim")
-    p.add_argument("--schemes", default=None, help="folder of scheme files (default: schemes/)")
+    p.add_argument("--schemes", default=None, help="folder of scheme files to compare with (default: schemes/)")
+    p.add_argument("--scheme", default=None, help="one scheme file to compare with")
+    p.add_argument("--strict", action="store_true", help="fail unless the scheme file matches the certified one")
     p.add_argument("--jobs", type=int, default=1, help="certificates checked in parallel (default 1)")
+    p.add_argument("--executor", default="local", help=EXECUTOR_HELP)
     return p
 
 
@@ -196,22 +510,45 @@ def _terminate(signum, frame):
     raise KeyboardInterrupt
 
 
+def _dispatch(argv):
+    if argv and argv[0] == "verify":
+        return run_verify(_verify_parser().parse_args(argv[1:]))
+    if argv and argv[0] == "diff":
+        from .diff import diff_main
+        return diff_main(argv[1:])
+    if argv and argv[0] == "plot":
+        from .plot import plot_main
+        return plot_main(argv[1:])
+    if argv and argv[0] == "report":
+        from .report import report_main
+        return report_main(argv[1:])
+    if argv and argv[0] == "frontier":
+        from .frontier import frontier_main
+        signal.signal(signal.SIGTERM, _terminate)
+        return frontier_main(argv[1:])
+    if argv and argv[0] == "check":
+        args = _check_parser().parse_args(argv[1:])
+        if args.jobs < 1 or args.max_depth < 0:
+            raise UsageError("--jobs must be >= 1 and --max-depth >= 0")
+        signal.signal(signal.SIGTERM, _terminate)
+        return run_check(args)
+    args = _parser().parse_args(argv)
+    if args.jobs < 1 or not 0 <= args.max_depth <= MAX_DEPTH_OPTION:
+        raise UsageError(f"--jobs must be >= 1 and 0 <= --max-depth <= {MAX_DEPTH_OPTION}")
+    signal.signal(signal.SIGTERM, _terminate)  # unwind, so temporary files are removed
+    return run(args)
+
+
 def main(argv=None):
     argv = sys.argv[1:] if argv is None else argv
     try:
-        if argv and argv[0] == "verify":
-            args = _verify_parser().parse_args(argv[1:])
-            return run_verify(args)
-        args = _parser().parse_args(argv)
-        if args.jobs < 1 or args.max_depth < 0:
-            raise UsageError("--jobs must be >= 1 and --max-depth >= 0")
-        signal.signal(signal.SIGTERM, _terminate)  # unwind, so temporary files are removed
-        return run(args)
-    except (SchemeError, UsageError) as exc:
+        return _dispatch(argv)
+    except (SchemeError, UsageError, ExecutorError, FrontierError) as exc:
         print(f"certify: error: {exc}", file=sys.stderr)
         return 2
     except OSError as exc:
-        print(f"certify: error: {exc.filename or ''}: {exc.strerror or exc}", file=sys.stderr)
+        where = exc.filename or "output"
+        print(f"certify: error: {where}: {exc.strerror or exc}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
         print("certify: interrupted; finished certificates are kept, rerun to complete", file=sys.stderr)

@@ -9,7 +9,7 @@ variants 1.b-4.b (Section 5.4).  Quantities (eq. (3.2)):
 
     A_nu = sum_j alpha_{2j-1} omega^((j-1) nu),  B_nu likewise with beta,  C_nu with gamma_{2j}.
 
->>> from certify.scheme import load_scheme
+>>> from certify.model.scheme import load_scheme
 >>> w = load_scheme("novara-romani").weights(6)
 >>> fourier_sum(w, "alpha", 1).to_fraction(), fourier_sum(w, "gamma", 0).to_fraction()
 (Fraction(5, 8), Fraction(63, 256))
@@ -18,7 +18,7 @@ variants 1.b-4.b (Section 5.4).  Quantities (eq. (3.2)):
 from dataclasses import dataclass, field as dc_field
 from fractions import Fraction
 
-from .scheme import subscript
+from .model.scheme import subscript
 
 __all__ = ["Claim", "fourier_sum", "table3", "sigma", "symmetry_claim", "reality_claim",
            "SIGMA_MIN", "condition_name"]
@@ -135,7 +135,7 @@ def _mirror(j, N, shift):
 
 
 def symmetry_claim(weights):
-    """Reflection symmetry of E_N about its ray and of F_N about its diagonal (NOTES section 1).
+    """Reflection symmetry of E_N about its ray and of F_N about its diagonal (docs/reading-notes.md section 1).
 
     alpha_{2j-1} = alpha_{2j'-1} (j' = 2 - j), beta_{2j-1} = beta_{2j'-1} (j' = 3 - j),
     gamma_{2j} = gamma_{2j'} (j' = 2 - j), indices mod N.  Condition 5.a proves regularity
@@ -149,7 +149,7 @@ def symmetry_claim(weights):
             jm = _mirror(j, N, shift)
             if j < jm and vals[j - 1] != vals[jm - 1]:
                 bad.append(f"{family}_{subscript(family, j)} != {family}_{subscript(family, jm)}")
-    return Claim("symmetry", "reflection symmetry of the rules (Section 2, NOTES section 1)",
+    return Claim("symmetry", "reflection symmetry of the rules (Section 2, docs/reading-notes.md section 1)",
                  EXACT, not bad, {}, "; ".join(bad))
 
 

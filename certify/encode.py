@@ -1,4 +1,5 @@
-"""JSON encodings of exact numbers and balls, shared by every certificate claim.
+"""The producer's JSON encodings of exact numbers and balls (the checker decodes them with its own
+validating reader, :mod:`certify.check.decode`).
 
 - a rational: ``"p/q"`` (or ``"p"``);
 - an element of Q(zeta_M): ``{"M": M, "coeffs": ["p/q", ...], "approx": "..."}``, the
@@ -8,35 +9,16 @@
   [m 2^e - r 2^f, m 2^e + r 2^f] (integers m, e, r, f; exact dyadic numbers);
 - a complex ball: ``{"re": ball, "im": ball}``.
 
-The decoders return Fractions, so a reader can replay a claim in exact arithmetic.
-
 >>> from flint import arb
+>>> from certify.check.decode import ball as decode_ball
 >>> b = ball(arb("0.5 +/- 0.001"))
->>> lo, hi = decode_ball(b); lo < Fraction(1, 2) < hi
+>>> lo, hi = decode_ball(b, "b"); lo < Fraction(1, 2) < hi
 True
 """
 
-import hashlib
-import json
 from fractions import Fraction
 
-__all__ = ["canonical_json", "content_hash", "text_hash", "rational", "exact", "ball", "cball", "decode_exact_coeffs",
-           "decode_ball", "decode_cball"]
-
-
-def canonical_json(obj):
-    """Canonical JSON: sorted keys, no whitespace, ASCII (the form that is hashed)."""
-    return json.dumps(obj, sort_keys=True, separators=(",", ":"), ensure_ascii=True)
-
-
-def text_hash(text):
-    """SHA-256 (hex) of a text's ASCII/UTF-8 bytes."""
-    return hashlib.sha256(text.encode()).hexdigest()
-
-
-def content_hash(obj):
-    """SHA-256 (hex) of the canonical JSON of obj."""
-    return text_hash(canonical_json(obj))
+__all__ = ["rational", "exact", "ball", "cball"]
 
 
 def rational(q):
@@ -68,25 +50,3 @@ def ball(x, digits=12):
 
 def cball(z, digits=12):
     return {"re": ball(z.real, digits), "im": ball(z.imag, digits)}
-
-
-def decode_exact_coeffs(obj):
-    """(M, [Fraction]) of an encoded exact number; a rational has M = 1."""
-    if isinstance(obj, str):
-        return 1, [Fraction(obj)]
-    return int(obj["M"]), [Fraction(c) for c in obj["coeffs"]]
-
-
-def _undyadic(pair):
-    m, e = int(pair[0]), int(pair[1])
-    return Fraction(m) * (Fraction(2) ** e)
-
-
-def decode_ball(obj):
-    """(lower, upper) endpoints of an encoded real ball, as exact Fractions."""
-    mid, rad = _undyadic(obj["mid"]), _undyadic(obj["rad"])
-    return mid - rad, mid + rad
-
-
-def decode_cball(obj):
-    return decode_ball(obj["re"]), decode_ball(obj["im"])

@@ -5,7 +5,7 @@ What is proven
 For each of the 24 checks of a valence (the x and the y net of each of the 12 patches
 of sector 0, :data:`certify.charmap.CHECKS`) the check's quadtree is a subdivision of
 the patch into sub-patches (step 10 of Section 5.3) such that the 6x6 net of every
-leaf satisfies Condition 5.a (i)-(iii) as NOTES section 3 reads it.  When all 24 pass,
+leaf satisfies Condition 5.a (i)-(iii) as docs/reading-notes.md section 3 reads it.  When all 24 pass,
 and the rules are reflection-symmetric (:func:`certify.conditions.symmetry_claim`), the
 characteristic map is regular (Remark 5.3: Deng-Ma's lemma gives positive x and y
 components of the u-derivative of every sub-patch, and Peters-Reif 2008, Thm 5.25,
@@ -63,6 +63,13 @@ only).  Child order (:data:`CHILD_ORDER`): 0 = (rows low, columns low), 1 = (low
 2 = (high, low), 3 = (high, high), "low" = fine 2..7.  A quadtree is recorded as its
 preorder string: '0' = leaf that passes, '1' = split into 4 children (in child order),
 'x' = leaf that does not pass (at max_depth, or when the net budget is exhausted).
+
+Caps (options of :func:`check_regularity`, recorded in the certificate's ``options``): ``max_depth``,
+the depth of the subdivision, and ``max_nets`` (default :data:`DEFAULT_MAX_NETS`), the number of
+nets one level of all 24 quadtrees together may hold: a level whose failing nets would have more
+children than that is not refined.  Memory grows with max_nets (about 600 bytes per net of a
+level, a few times over while a level is refined).  A check that is not proven within the caps
+is "inconclusive", and the reason names the cap and the option that raises it.
 :func:`replay` re-runs a recorded tree without any search.
 """
 
@@ -73,12 +80,15 @@ import numpy as np
 from flint import acb, acb_poly, arb, ctx, fmpq
 
 from . import encode
-from .charmap import CHECKS, _layout, net_keys, point_balls, subdominant_eigenvector
-from .conditions import Claim, symmetry_claim
+from .check.verify import MAX_NETS_OPTION
+from .charmap import point_balls, subdominant_eigenvector
+from .model.nets import CHECKS, layout, net_keys
+from .conditions import Claim
 
 __all__ = ["RegularityResult", "check_regularity", "initial_nets", "refine", "condition_5a",
            "inequality_matrix", "exact_inequalities", "condition_5a_exact", "nets_sha256", "le_K",
-           "run_quadtrees", "replay", "tree_levels", "INEQUALITIES", "CHILD_ORDER", "P_DEFAULT", "K_LO", "K_HI"]
+           "run_quadtrees", "replay", "tree_levels", "INEQUALITIES", "CHILD_ORDER", "P_DEFAULT", "K_LO", "K_HI",
+           "DEFAULT_MAX_NETS"]
 
 P_DEFAULT = 44                     # |coordinates| <= 1 here (v_37 = 1), room up to 8
 MAG_BITS = 47                      # |net entry| <= 2^47 units at every level
@@ -362,7 +372,7 @@ def initial_nets(eig, P=P_DEFAULT):
     """The 24 initial interval nets in units of 2^-P: (lo, hi) int64 arrays (24, 6, 6).
 
     Net q = CHECKS[q] = ((a, b), coord): entry [m][n] encloses the coordinate (x = Re,
-    y = Im) of omega^k v_idx with (k, idx) = net_layout(a, b)[m][n].  lo = floor(2^P t) and
+    y = Im) of omega^k v_idx with (k, idx) = netlayout(a, b)[m][n].  lo = floor(2^P t) and
     hi = ceil(2^P t) for the exact value t (canonical, independent of the ball precision).
     """
     prec = P + 96
@@ -379,7 +389,7 @@ def initial_nets(eig, P=P_DEFAULT):
     lo = np.empty((len(CHECKS), 6, 6), dtype=np.int64)
     hi = np.empty((len(CHECKS), 6, 6), dtype=np.int64)
     for q, ((a, b), coord) in enumerate(CHECKS):
-        for m, row in enumerate(_layout(a, b)):
+        for m, row in enumerate(layout(a, b)):
             for n, key in enumerate(row):
                 lo[q, m, n], hi[q, m, n] = table[(key, coord)]
     _check_magnitude(lo, hi)
@@ -580,28 +590,38 @@ def _eigenvector_data(eig, exact_eigenvector):
     return out
 
 
+def skipped_regularity(reason, max_depth):
+    """The claims 'eigenvector' and 'condition_5a' when the spectrum already rules C1 out
+    (:func:`certify.check.decisions.regularity_skipped`): "not proven", with the reason."""
+    claims = [Claim("eigenvector", "Section 5.3 steps 2-4", "not computed", "not proven", {}, reason),
+              Claim("condition_5a", "Condition 5.a (i)-(iii), Section 5.3", "not computed", "not proven", {}, reason)]
+    data = {"skipped": reason, "max_depth_option": max_depth}
+    summary = {"max_depth": 0, "leaves": 0, "checks": len(CHECKS), "passed": False, "reason": reason}
+    return RegularityResult(claims, summary, data)
+
+
 def check_regularity(weights, block1, max_depth=10, P=P_DEFAULT, max_nets=DEFAULT_MAX_NETS,
                      exact_eigenvector=False):
-    """Condition 5.a for the 24 checks of valence weights.N, and the regularity claim it supports.
+    """The claims 'eigenvector' and 'condition_5a' for the 24 checks of valence weights.N.
 
-    block1 = :func:`certify.blocks.fourier_block` (weights, 1).  The eigenvector and the nets
+    block1 = :func:`certify.model.blocks.fourier_block` (weights, 1).  The eigenvector and the nets
     are exact / rigorously rounded (module docstring); the subdivision goes down to max_depth.
-    'regularity' is claimed (True) only if the eigenvector is proven, all 24 checks pass and
-    the rules are reflection-symmetric (Remark 5.3); otherwise its result is "not proven"
-    and the reason says why.
+    Condition 5.a is a sufficient test: a check that does not pass within the caps (depth,
+    net budget) is "inconclusive", never a disproof.  The claim 'regularity' that rests on them is
+    decided by :func:`certify.check.decisions.regularity_verdict`.
     """
     from .charmap import EXACT
 
+    if not (isinstance(max_nets, int) and 1 <= max_nets <= MAX_NETS_OPTION):
+        raise ValueError(f"max_nets must be an integer in 1..{MAX_NETS_OPTION}, not {max_nets!r}")
     eig = subdominant_eigenvector(block1)
     claims = [eig.claim]
     data = {"max_depth_option": max_depth, "child_order": list(CHILD_ORDER),
             "checks_order": [[list(p), c] for p, c in CHECKS]}
-    symmetric = symmetry_claim(weights)
     if not eig.ok:
         reason = f"no characteristic mesh: {eig.claim.reason}"
-        claims.append(Claim("condition_5a", "Condition 5.a (i)-(iii), Section 5.3", EXACT, False, {}, reason))
-        claims.append(Claim("regularity", "regular characteristic map, Remark 5.3", EXACT, "not proven", {}, reason))
-        summary = {"max_depth": 0, "leaves": 0, "checks": len(CHECKS), "certified": False, "reason": reason}
+        claims.append(Claim("condition_5a", "Condition 5.a (i)-(iii), Section 5.3", EXACT, "not proven", {}, reason))
+        summary = {"max_depth": 0, "leaves": 0, "checks": len(CHECKS), "passed": False, "reason": reason}
         return RegularityResult(claims, summary, data, eig)
 
     while True:                 # fall back to a coarser grid if the magnitudes need it
@@ -640,31 +660,17 @@ def check_regularity(weights, block1, max_depth=10, P=P_DEFAULT, max_nets=DEFAUL
         bad = [q for q in range(len(CHECKS)) if not run.passed[q]]
         q = bad[0]
         d, pth, c = run.failures[q][0]
-        limit = (f"the net budget ({max_nets} nets per level) at depth {run.budget_depth}"
-                 if run.budget_depth is not None else f"max_depth {max_depth}")
+        limit = (f"the net budget max_nets {max_nets} (nets per level) at depth {run.budget_depth} (a cap, not a "
+                 f"disproof: raise --max-nets)" if run.budget_depth is not None
+                 else f"max_depth {max_depth} (a cap, not a disproof: raise --max-depth)")
         reason5 = (f"Condition 5.a not verified within {limit}: {_check_label(q)} fails "
                    f"{INEQUALITIES[c]} at depth {d} (path '{pth}')"
                    + (f"; {len(bad)} checks fail: " + ", ".join(_check_label(t) for t in bad) if len(bad) > 1 else ""))
     method = (f"fixed-point integer interval arithmetic (units 2^-{P}, directed rounding) on the exact "
               f"eigenvector; adaptive 4-point subdivision to depth {max_depth}")
-    claims.append(Claim("condition_5a", "Condition 5.a (i)-(iii), Section 5.3", method, all_pass,
+    claims.append(Claim("condition_5a", "Condition 5.a (i)-(iii), Section 5.3", method,
+                        True if all_pass else "inconclusive",
                         {"max_depth": reached, "leaves": leaves, "P": P}, reason5))
-    if all_pass and symmetric.result is True:
-        reg_result = True
-        reg_reason = ("Condition 5.a holds for x and y on every patch and the rules are reflection-symmetric: "
-                      "the characteristic map is regular (Remark 5.3; Peters-Reif 2008, Thm 5.25), given "
-                      "Conditions 1-4 (separate claims); with the Fourier indices 1, N-1 of 1/2 it is injective")
-    elif all_pass:
-        reg_result = "not proven"
-        reg_reason = ("Condition 5.a holds, but the rules are not reflection-symmetric "
-                      f"({symmetric.reason}); the u-direction test proves regularity only for symmetric rules "
-                      "(Remark 5.3, Peters-Reif Thm 5.25)")
-    else:
-        reg_result = "not proven"
-        reg_reason = reason5
-    claims.append(Claim("regularity", "regular characteristic map, Remark 5.3",
-                        "Condition 5.a + reflection symmetry (exact)", reg_result,
-                        {"symmetric": symmetric.result is True}, reg_reason))
-    summary = {"max_depth": reached, "leaves": leaves, "checks": len(CHECKS),
-               "certified": reg_result is True, "reason": "" if reg_result is True else reg_reason}
+    summary = {"max_depth": reached, "leaves": leaves, "checks": len(CHECKS), "passed": all_pass,
+               "reason": "" if all_pass else reason5}
     return RegularityResult(claims, summary, data, eig, (lo, hi), run)

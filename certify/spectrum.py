@@ -44,8 +44,8 @@ What is proven, and how (no floating-point number decides anything here):
 Modulus comparisons with a rational t are exact: a disc D(c, r) lies inside |z| < t iff
 r < t and |c|^2 < (t - r)^2, and outside |z| < t iff |c|^2 >= (t + r)^2 (dyadic c, r).
 
->>> from certify.scheme import load_scheme
->>> from certify.blocks import fourier_blocks
+>>> from certify.model.scheme import load_scheme
+>>> from certify.model.blocks import fourier_blocks
 >>> w = load_scheme("novara-romani").weights(5)
 >>> res = analyse_spectrum(w, fourier_blocks(w))
 >>> res.summary["bounded_curvature_spectrum"], res.summary["eta_multiplicity"]
@@ -55,19 +55,23 @@ r < t and |c|^2 < (t - r)^2, and outside |z| < t iff |c|^2 >= (t + r)^2 (dyadic 
 from dataclasses import dataclass, field as dc_field
 from fractions import Fraction
 from functools import lru_cache
+from itertools import combinations, permutations
 from math import ceil
 
-from flint import acb, acb_poly, arb, ctx, fmpq, fmpz, nmod_poly
+from flint import acb, acb_poly, arb, ctx, fmpq, fmpq_poly, fmpz, nmod_poly
 
-from .blocks import dependency_pieces
+from .model.blocks import dependency_pieces
+from .check.decisions import (bounded_curvature_verdict, c1_spectrum_verdict, convergence_verdict,
+                              required_eta_indices)
 from .conditions import Claim, condition_name, reality_claim, table3
 from .encode import ball, cball, exact
-from .numtheory import is_prime, prime_factors
-from .topology import POINTS
+from .model.numtheory import is_prime, prime_factors
+from .model.poly import (dot, element, poly_conj, poly_deg, poly_deriv, poly_div_exact, poly_divmod, poly_eval,
+                         poly_gcd, poly_monic, poly_mul, poly_sub)
+from .model.topology import POINTS
 
 __all__ = ["analyse_spectrum", "block_spectrum", "SpectrumResult", "BlockSpectrum", "ExactRoot",
-           "BallFactor", "CANDIDATES", "poly_mul", "poly_divmod", "poly_gcd", "poly_deriv",
-           "poly_eval", "charpoly", "squarefree_decomposition", "smith_discs", "nullities",
+           "BallFactor", "CANDIDATES", "charpoly", "squarefree_decomposition", "smith_discs", "nullities",
            "decimal_up"]
 
 START_PREC = 64
@@ -79,126 +83,66 @@ _NAMED = {frozenset([0]): "centre",
 HALF, QUARTER, ONE = Fraction(1, 2), Fraction(1, 4), Fraction(1)
 
 
-# ------------------------------------------------------------------------------------------
-# Polynomials over Q(zeta_M): lists of CyclotomicNumber, lowest degree first, [] is zero.
-# ------------------------------------------------------------------------------------------
-def _trim(p):
-    p = list(p)
-    while p and p[-1].is_zero():
-        p.pop()
-    return p
-
-
-def poly_deg(p):
-    return len(p) - 1
-
-
-def poly_add(a, b):
-    if len(a) < len(b):
-        a, b = b, a
-    return _trim([x + y for x, y in zip(a, b)] + list(a[len(b):]))
-
-
-def poly_sub(a, b):
-    return poly_add(a, [-y for y in b])
-
-
-def poly_mul(a, b):
-    if not a or not b:
-        return []
-    F = a[0].field
-    out = [F.zero] * (len(a) + len(b) - 1)
-    for i, x in enumerate(a):
-        if x.is_zero():
-            continue
-        for j, y in enumerate(b):
-            if not y.is_zero():
-                out[i + j] = out[i + j] + x * y
-    return _trim(out)
-
-
-def poly_monic(p):
-    p = _trim(p)
-    if not p:
-        return p
-    inv = p[-1].inverse()
-    return [x * inv for x in p[:-1]] + [p[0].field.one]
-
-
-def poly_divmod(a, b):
-    """Exact division with remainder: a = q b + r, deg r < deg b (b nonzero)."""
-    a, b = _trim(a), _trim(b)
-    if not b:
-        raise ZeroDivisionError("polynomial division by zero")
-    F = b[0].field
-    inv = b[-1].inverse()
-    r = list(a)
-    q = [F.zero] * max(len(a) - len(b) + 1, 0)
-    while len(r) >= len(b) and r:
-        shift = len(r) - len(b)
-        c = r[-1] * inv
-        q[shift] = c
-        for i, y in enumerate(b):
-            r[shift + i] = r[shift + i] - c * y
-        r = _trim(r[:-1]) if r[-1].is_zero() else _trim(r)
-    return _trim(q), r
-
-
-def poly_div_exact(a, b):
-    q, r = poly_divmod(a, b)
-    if r:
-        raise ArithmeticError("internal error: inexact polynomial division")
-    return q
-
-
-def poly_gcd(a, b):
-    """Monic gcd (Euclid; every remainder is made monic); gcd(0, 0) = 0."""
-    a, b = poly_monic(a), poly_monic(b)
-    while b:
-        a, b = b, poly_monic(poly_divmod(a, b)[1])
-    return a
-
-
-def poly_deriv(p):
-    return _trim([c * k for k, c in enumerate(p)][1:])
-
-
-def poly_eval(p, x):
-    """p(x) by Horner, exactly (x a field element or a rational)."""
-    if not p:
-        return 0
-    acc = p[-1]
-    for c in reversed(p[:-1]):
-        acc = acc * x + c
-    return acc
-
-
-def poly_conj(p):
-    return [c.conj() for c in p]
-
-
 def _linear(F, root):
     return [-F(root) if not hasattr(root, "field") else -root, F.one]
 
 
+def _sign(perm):
+    """The sign of a permutation (a tuple of 0..k-1), by counting inversions."""
+    return -1 if sum(a > b for i, a in enumerate(perm) for b in perm[i + 1:]) % 2 else 1
+
+
+_PERMUTATIONS = {k: [(perm, _sign(perm)) for perm in permutations(range(k))] for k in range(1, 5)}
+LEIBNIZ_MAX = 4             # charpoly by principal minors (Leibniz) up to this size, Faddeev-LeVerrier beyond
+
+
+def _principal_minors(matrix, k, F):
+    """E_k = the sum of the k x k principal minors of the matrix, exactly: Leibniz's formula
+    det = sum_perm sign(perm) prod_r a[r][perm(r)] on every k-subset of the indices, each product
+    formed on the entries' polynomials in zeta (zero factors skipped) and the sum reduced once."""
+    raw = fmpq_poly()
+    for rows in combinations(range(len(matrix)), k):
+        for perm, sign in _PERMUTATIONS[k]:
+            term = None
+            for r, c in zip(rows, perm):
+                e = matrix[r][rows[c]]
+                if e.is_zero():
+                    term = None
+                    break
+                term = e.poly if term is None else term * e.poly
+            if term is not None:
+                raw = raw + term if sign > 0 else raw - term
+    return element(F, raw)
+
+
 def charpoly(matrix, F):
-    """det(x I - A) of a square matrix of field elements (Faddeev-LeVerrier), lowest degree first."""
+    """det(x I - A) of a square matrix of field elements, lowest degree first, exactly.
+
+    Up to LEIBNIZ_MAX = 4 rows: det(x I - A) = sum_k (-1)^k E_k x^(n-k) with E_k the sums of the
+    principal minors (:func:`_principal_minors`).  Larger: Faddeev-LeVerrier, M_k = A M_{k-1} +
+    c_{n-k+1} I and c_{n-k} = -tr(A M_k) / k, every entry and trace a sum of products reduced once
+    (:func:`certify.model.poly.dot`)."""
     n = len(matrix)
     if n == 1:
         return [-matrix[0][0], F.one]
+    if n <= LEIBNIZ_MAX:
+        coeffs = [F.zero] * (n + 1)
+        coeffs[n] = F.one
+        for k in range(1, n + 1):
+            e = _principal_minors(matrix, k, F)
+            coeffs[n - k] = -e if k % 2 else e
+        return coeffs
     coeffs = [F.zero] * (n + 1)
     coeffs[n] = F.one
+    row_nz = [[(t, a) for t, a in enumerate(row) if not a.is_zero()] for row in matrix]
     Mk = [[F.zero] * n for _ in range(n)]  # M_0 = 0
     for k in range(1, n + 1):
-        # M_k = A M_{k-1} + c_{n-k+1} I ; c_{n-k} = -tr(A M_k) / k
-        AM = [[sum((matrix[i][t] * Mk[t][j] for t in range(n) if not matrix[i][t].is_zero()), F.zero)
-               for j in range(n)] for i in range(n)]
-        Mk = [[AM[i][j] + (coeffs[n - k + 1] if i == j else F.zero) for j in range(n)] for i in range(n)]
-        tr = F.zero
+        c = coeffs[n - k + 1]
+        Mk = [[dot(F, ((a, Mk[t][j]) for t, a in row_nz[i] if not Mk[t][j].is_zero())) for j in range(n)]
+              for i in range(n)]
         for i in range(n):
-            for t in range(n):
-                if not matrix[i][t].is_zero():
-                    tr = tr + matrix[i][t] * Mk[t][i]
+            Mk[i][i] = Mk[i][i] + c
+        tr = dot(F, ((a, Mk[t][i]) for i in range(n) for t, a in row_nz[i]))
         coeffs[n - k] = -tr * Fraction(1, k)
     return coeffs
 
@@ -257,18 +201,18 @@ def modular_image(M):
 
 
 def _reduce_poly(poly):
-    """phi(poly) as an nmod_poly, or None if a denominator is divisible by p."""
+    """phi(poly) as an nmod_poly, or None if a denominator is divisible by p.
+
+    A coefficient c = n(zeta_M) / d (n an integer polynomial, d its common denominator) maps to
+    n(w) / d mod p; d is prime to p exactly when every coefficient's denominator is."""
     F = poly[0].field
     p, w = modular_image(F.M)
     out = []
     for c in poly:
-        total = 0
-        for k, q in enumerate(c.coefficients()):
-            if q:
-                if q.denominator % p == 0:
-                    return None
-                total += q.numerator * pow(q.denominator, -1, p) * pow(w, k, p)
-        out.append(total % p)
+        den = int(c.poly.denom())
+        if den % p == 0:
+            return None
+        out.append(int(nmod_poly(c.poly.numer(), p)(w)) * pow(den, -1, p) % p)
     return nmod_poly(out, p)
 
 
@@ -659,61 +603,92 @@ class BlockSpectrum:
         return out
 
 
-def block_spectrum(block, max_prec=2048):
-    """The spectrum of one exact block S-hat_nu (Section 4): pieces, exact characteristic
-    polynomials, exact roots with exact multiplicities and Smith discs for the other roots.
+def _value_key(v):
+    """A hashable key of an exact element: equal keys exactly for equal elements (canonical form)."""
+    p = v.poly
+    if p.degree() <= 0:
+        q = p[0]
+        return int(q.p), int(q.q)                  # (an fmpq hashes through a Fraction: slower)
+    return tuple(p.numer().coeffs()), int(p.denom())
 
-    Proven: the block is block-triangular over its pieces (checked), its characteristic
-    polynomial is the product of the pieces' (exact), which equals prod (x - v)^m over the
-    exact roots times prod f^k over the ball factors (exact identity, checked); the factors
-    are squarefree and pairwise coprime with no exact root, and each disc (if the factor's
-    ``ok``) holds exactly one root.  Multiplicities sum to 43.
-    """
-    F, n = block.field, block.size()
-    rows = block.rows
-    adj = [[j for j in range(n) if not rows[i][j].is_zero()] for i in range(n)]
+
+def _pieces_and_deps(block):
+    """The pieces in dependency order and, per piece, the pieces it depends on directly; checks
+    that every nonzero entry (i, j) has piece(j) at or before piece(i) (block-lower-triangular)."""
     pieces = dependency_pieces(block)
     where = {}
     for k, piece in enumerate(pieces):
         for i in piece:
             where[i] = k
     deps = [set() for _ in pieces]
-    for i in range(n):
-        for j in adj[i]:
+    for i, cols in enumerate(block.support):
+        for j in cols:
             if where[j] > where[i]:
                 raise ArithmeticError("internal error: pieces are not in dependency order")
             if where[j] != where[i]:
                 deps[where[i]].add(where[j])
-    charpolys = [charpoly(block.submatrix(piece), F) for piece in pieces]
+    return pieces, deps
 
-    exact_roots = {}
-    remainders = []
-    # candidates: the fixed rationals and every diagonal entry of a single-point piece, so that no
-    # remainder has a root equal to an exact root (each distinct eigenvalue is listed once)
-    candidates = [F(q) for q in CANDIDATES]
-    for p in charpolys:
-        if poly_deg(p) == 1 and -p[0] not in candidates:
-            candidates.append(-p[0])
+
+@lru_cache(maxsize=64)
+def _candidate_values(F):
+    """The fixed rational candidates as elements of F (immutable, shared)."""
+    return [F(q) for q in CANDIDATES]
+
+
+def _element_image(c):
+    """phi(c) = n(w) / d mod p for c = n(zeta_M) / d (:func:`modular_image`), or None if p divides d."""
+    p, w = modular_image(c.field.M)
+    den = int(c.poly.denom())
+    if den % p == 0:
+        return None
+    return int(nmod_poly(c.poly.numer(), p)(w)) * pow(den, -1, p) % p
+
+
+def _add_root(exact_roots, v, k, m):
+    entry = exact_roots.setdefault(_value_key(v), ExactRoot(v, 0, {}))
+    entry.multiplicity += m
+    entry.by_piece[k] = entry.by_piece.get(k, 0) + m
+
+
+def _deflate_candidates(F, charpolys):
+    """Exact roots from the candidates, deflated from the pieces' polynomials with their exact
+    multiplicities (each division exact, checked); returns ({key: ExactRoot}, [(piece, remainder)]).
+
+    Candidates: the fixed rationals and every diagonal entry of a single-point piece, so that no
+    remainder has a root equal to an exact root (each distinct eigenvalue is listed once).  A
+    candidate q with phi(p)(phi(q)) != 0 in F_p (:func:`modular_image`) is not a root of p, as phi is
+    a ring homomorphism on the p-integral elements; the others are tested exactly."""
+    candidates = {}
+    for v in _candidate_values(F) + [-p[0] for p in charpolys if poly_deg(p) == 1]:
+        candidates.setdefault(_value_key(v), v)
+    exact_roots, remainders = {}, []
+    images = None
     for k, p in enumerate(charpolys):
         if poly_deg(p) == 1:           # a single point: its diagonal entry is an exact root
-            key = -p[0]
-            entry = exact_roots.setdefault(key, ExactRoot(key, 0, {}))
-            entry.multiplicity += 1
-            entry.by_piece[k] = entry.by_piece.get(k, 0) + 1
+            _add_root(exact_roots, -p[0], k, 1)
             continue
-        for q in candidates:
+        if images is None:
+            images = [_element_image(q) for q in candidates.values()]
+        image = _reduce_poly(p)
+        for q, q_image in zip(candidates.values(), images):
+            if image is not None and q_image is not None and image(q_image) != 0:
+                continue               # phi(p)(phi(q)) != 0, so p(q) != 0 (phi is a ring homomorphism)
             m = 0
             while poly_deg(p) >= 1 and poly_eval(p, q).is_zero():
                 p = poly_div_exact(p, _linear(F, q))
                 m += 1
             if m:
-                entry = exact_roots.setdefault(q, ExactRoot(q, 0, {}))
-                entry.multiplicity += m
-                entry.by_piece[k] = entry.by_piece.get(k, 0) + m
+                _add_root(exact_roots, q, k, m)
         if poly_deg(p) >= 1:
             remainders.append((k, p))
+    return exact_roots, remainders
 
-    # coprime basis of the squarefree parts of all remainders, with multiplicities and sources
+
+def _coprime_basis(remainders):
+    """A coprime basis of the squarefree parts of the remainders: [[poly, multiplicity, sources]]
+    (monic, squarefree, pairwise coprime, by the modular certificates or exact gcds) with the
+    certificates used."""
     basis = []   # [poly, multiplicity, set(sources)]
     certificates = {"squarefree": [], "coprime": []}
     for k, p in remainders:
@@ -746,12 +721,44 @@ def block_spectrum(block, max_prec=2048):
             if poly_deg(h) >= 1:
                 new.append([h, mult, {k}])
             basis = new
+    return basis, certificates
 
+
+def _check_factorisation(F, remainders, basis):
+    """Exact identity prod_k R_k = prod_g g^m over the coprime basis.  With the exact deflations of
+    :func:`_deflate_candidates` (p_k = prod (x - q)^m(q, k) R_k) it gives: the product of the
+    pieces' polynomials = prod (x - v)^m over the exact roots times prod f^k over the factors."""
+    lhs, rhs = [F.one], [F.one]
+    for _, p in remainders:
+        lhs = poly_mul(lhs, p)
+    for g, m, _ in basis:
+        for _ in range(m):
+            rhs = poly_mul(rhs, g)
+    if lhs != rhs:
+        raise ArithmeticError("internal error: factorisation does not multiply back to the charpoly")
+
+
+def block_spectrum(block, max_prec=2048):
+    """The spectrum of one exact block S-hat_nu (Section 4): pieces, exact characteristic
+    polynomials, exact roots with exact multiplicities and Smith discs for the other roots.
+
+    Proven: the block is block-triangular over its pieces (checked), its characteristic
+    polynomial is the product of the pieces' (exact), which equals prod (x - v)^m over the
+    exact roots times prod f^k over the ball factors (exact identity, checked); the factors
+    are squarefree and pairwise coprime with no exact root, and each disc (if the factor's
+    ``ok``) holds exactly one root.  Multiplicities sum to 43.
+    """
+    F, n = block.field, block.size()
+    pieces, deps = _pieces_and_deps(block)
+    charpolys = [charpoly(block.submatrix(piece), F) for piece in pieces]
+    exact_roots, remainders = _deflate_candidates(F, charpolys)
+    basis, certificates = _coprime_basis(remainders)
+    _check_factorisation(F, remainders, basis)
     factors = []
     for g, m, src in basis:
         if poly_deg(g) == 1:
             v = -g[0]
-            entry = exact_roots.setdefault(v, ExactRoot(v, 0, {}))
+            entry = exact_roots.setdefault(_value_key(v), ExactRoot(v, 0, {}))
             entry.multiplicity += m
             for k in src:
                 # multiplicity of v in piece k, by exact deflation of the piece's polynomial
@@ -763,32 +770,9 @@ def block_spectrum(block, max_prec=2048):
         else:
             factors.append(BallFactor(g, m, src, max_prec))
 
-    # exact identity: product of piece polynomials = product of the factorisation
-    lhs, rhs = [F.one], [F.one]
-    zeros_l = zeros_r = 0
-    for p in charpolys:
-        if len(p) == 2 and p[0].is_zero():
-            zeros_l += 1
-        else:
-            lhs = poly_mul(lhs, p)
-    for r in exact_roots.values():
-        if r.value.is_zero():
-            zeros_r += r.multiplicity
-        else:
-            for _ in range(r.multiplicity):
-                rhs = poly_mul(rhs, _linear(F, r.value))
-    for f in factors:
-        for _ in range(f.multiplicity):
-            rhs = poly_mul(rhs, f.coeffs)
-    lz = next(i for i, c in enumerate(lhs) if not c.is_zero())
-    rz = next(i for i, c in enumerate(rhs) if not c.is_zero())
-    if lhs[lz:] != rhs[rz:] or zeros_l + lz != zeros_r + rz:
-        raise ArithmeticError("internal error: factorisation does not multiply back to the charpoly")
-
     # display order only (largest modulus first): the float decides nothing
     roots = sorted(exact_roots.values(), key=lambda r: -abs(complex(r.value.to_acb(53).mid())))
-    out = BlockSpectrum(block.N, block.nu, F, pieces, deps, charpolys, roots, factors,
-                        all(e.is_zero() for e in rows[0]), block)
+    out = BlockSpectrum(block.N, block.nu, F, pieces, deps, charpolys, roots, factors, not block.support[0], block)
     out.certificates = certificates
     if out.total_multiplicity() != n:
         raise ArithmeticError("internal error: multiplicities do not sum to the block size")
@@ -937,7 +921,43 @@ class _Analysis:
                 if m:
                     self.items.append((spec.nu, key, kind, obj, m))
         self.structure_ok = all(s.ok() for s in spectra)
+        self._memo = {}
         self.run()
+
+    @staticmethod
+    def _root_key(kind, obj):
+        """A key shared by roots of equal modulus on the current discs: a rational value, the disc of a
+        factor and of its conjugate (the same radius, a conjugate centre), else the root itself."""
+        if kind == "exact":
+            v = obj.value
+            return ("q", _value_key(v)) if v.is_rational() else ("e", id(obj))
+        f, i = obj
+        return "f", id(f.base if hasattr(f, "base") else f), i
+
+    def lt(self, kind, obj, t):
+        """_lt((kind, obj), t), memoised over roots of equal modulus (the discs do not change during a run)."""
+        key = (self._root_key(kind, obj), "lt", t)
+        if key not in self._memo:
+            self._memo[key] = _lt((kind, obj), t)
+        return self._memo[key]
+
+    def lt_lambda(self, kind, obj, lam):
+        """_lt_lambda((kind, obj), lam) through :meth:`lt`."""
+        if isinstance(lam, Fraction):
+            return self.lt(kind, obj, lam)
+        lo, hi = lam
+        if lo > 0 and self.lt(kind, obj, lo) is True:
+            return True
+        if self.lt(kind, obj, hi) is False:
+            return False
+        return None
+
+    def upper_modulus(self, kind, obj):
+        """_upper_modulus(kind, obj), memoised like :meth:`lt`."""
+        key = (self._root_key(kind, obj), "up")
+        if key not in self._memo:
+            self._memo[key] = _upper_modulus(kind, obj)
+        return self._memo[key]
 
     def decide(self, kind, obj, result, what):
         if result is None and kind == "disc":
@@ -955,7 +975,7 @@ class _Analysis:
         for nu, key, kind, obj, m in self.items:
             if kind == "exact" and obj.value == 1:
                 continue
-            res = self.decide(kind, obj, _lt((kind, obj), ONE), f"|.|<1 at nu={nu}")
+            res = self.decide(kind, obj, self.lt(kind, obj, ONE), f"|.|<1 at nu={nu}")
             if res is False:
                 bad1.append(self.describe(nu, kind, obj))
             elif res is None:
@@ -1033,7 +1053,7 @@ class _Analysis:
                 mm = m - (1 if self.is_lambda(nu, key) else 0)
                 if mm == 0:
                     continue
-                res = _lt_lambda((kind, obj), self.lam)
+                res = self.lt_lambda(kind, obj, self.lam)
                 if res is None:
                     self.decide(kind, obj, None, f"|.| < lambda at nu={nu}")
                     if self.lam_info.get("exact") is False and kind == "disc":
@@ -1054,9 +1074,9 @@ class _Analysis:
                 continue
             if self.is_lambda(nu, key) and m == 1:
                 continue
-            up = _upper_modulus(kind, obj)
+            up = self.upper_modulus(kind, obj)
             self.per_nu_max[nu] = max(self.per_nu_max.get(nu, Fraction(0)), up)
-            res = self.decide(kind, obj, _lt((kind, obj), QUARTER), f"|.| < 1/4 at nu={nu}")
+            res = self.decide(kind, obj, self.lt(kind, obj, QUARTER), f"|.| < 1/4 at nu={nu}")
             previous = self.per_nu_bound.get(nu, True)
             if res is False:
                 self.rest_bad.append(self.describe(nu, kind, obj))
@@ -1088,18 +1108,10 @@ class _Analysis:
         return f"~{float(c[0]):.6g}{float(c[1]):+.6g}i (|.| ~ {_approx_modulus(kind, obj):.6g}) at nu={nu}"
 
 
-def _tri(ok, undecided):
-    if ok is False:
-        return False
-    if undecided:
-        return "inconclusive"
-    return True
-
-
 def analyse_spectrum(weights, blocks, max_prec=2048, condition4=None):
     """The spectral conditions of Sections 5.1-5.2 (5.4 for N = 3) for S^[N], proven.
 
-    ``blocks`` are the exact blocks S-hat_0..S-hat_{N-1} (:func:`certify.blocks.fourier_blocks`).
+    ``blocks`` are the exact blocks S-hat_0..S-hat_{N-1} (:func:`certify.model.blocks.fourier_blocks`).
     Returns a :class:`SpectrumResult` whose claims are
 
     - ``block_spectra``: every block's 43 eigenvalues are enclosed (exact roots or disjoint Smith
@@ -1170,8 +1182,8 @@ def analyse_spectrum(weights, blocks, max_prec=2048, condition4=None):
                         "exact row sums of S-hat_0", not bad_rows, {"rows_not_summing_to_1": bad_rows},
                         f"rows {bad_rows} of S-hat_0 do not sum to 1" if bad_rows else ""))
     # convergence
-    conv_ok = an.one_ok and not an.bad_lt1 and not bad_rows
-    conv_res = _tri(False if not conv_ok else True, an.und_lt1 or not structure)
+    conv_res = convergence_verdict(an.one_ok, [False] * len(an.bad_lt1) + [None] * len(an.und_lt1),
+                                   not bad_rows, structure)
     r = []
     if not an.one_ok:
         r.append(f"eigenvalue 1 occurs as (nu, multiplicity) {an.one_where}, expected [(0, 1)]")
@@ -1190,9 +1202,8 @@ def analyse_spectrum(weights, blocks, max_prec=2048, condition4=None):
         j = spectra[nu].jordan.get(str(HALF))
         geo[nu] = j["nullities"][0] if j else 0
     # c1
-    c1_bad = bool(an.c1_problems or an.dominance_bad)
-    c1_und = bool(an.c1_undecided or an.dominance_und or not structure)
-    c1_res = _tri(False if (c1_bad or conv_res is False) else True, c1_und or conv_res != True)
+    c1_res = c1_spectrum_verdict(an.c1_problems, an.c1_undecided,
+                                 [False] * len(an.dominance_bad) + [None] * len(an.dominance_und), structure, conv_res)
     r = list(an.c1_problems) + list(an.c1_undecided)
     if an.dominance_bad:
         r.append("not strictly dominated by lambda: " + ", ".join(an.dominance_bad[:4]))
@@ -1219,7 +1230,7 @@ def analyse_spectrum(weights, blocks, max_prec=2048, condition4=None):
                         geo_ok, {"nullity": {str(k): v for k, v in geo.items()}},
                         "" if geo_ok else f"nullities of S-hat_nu - I/2 for nu = 1, N-1: {geo}"))
     # bounded curvature
-    need = {0} if N == 3 else {0, 2 % N, (N - 2) % N}
+    need = required_eta_indices(N)
     hard, soft = [], []
     if c1_res is False:
         hard.append("C1 spectrum fails")
@@ -1238,7 +1249,10 @@ def analyse_spectrum(weights, blocks, max_prec=2048, condition4=None):
         hard.append("modulus >= 1/4: " + ", ".join(an.rest_bad[:4]))
     if an.rest_und:
         soft.append(f"|.| < 1/4 undecided at nu in {sorted(set(an.rest_und))} at {max_prec} bits")
-    bc_res = False if hard else ("inconclusive" if soft else True)
+    bc_res = bounded_curvature_verdict(N, c1_res, lam_exact, an.lam is not None, an.eta_nus, an.eta_mult,
+                                       [False] * len(an.rest_bad) + [None] * len(an.rest_und))
+    assert (bc_res is False) == bool(hard) and (bc_res == "inconclusive") == (not hard and bool(soft)), \
+        "internal error: the reasons disagree with the decision rule"
     jordan = {str(s.nu): s.jordan.get(str(QUARTER)) for s in spectra if s.jordan.get(str(QUARTER))}
     claims.append(Claim("bounded_curvature_spectrum",
                         "Section 5.1 (lambda = 1/2, eta = lambda^2, F(eta) >= {0, 2, N-2}), Section 5.2 Conditions 3-4, "
@@ -1296,12 +1310,29 @@ def analyse_spectrum(weights, blocks, max_prec=2048, condition4=None):
     return SpectrumResult(claims, summary, data, spectra)
 
 
-def _poly_data(p):
-    return [exact(c) for c in p]
+class _Encoder:
+    """encode.exact, with the rational case spelled out (str of an fmpq is that of the equal Fraction:
+    "p/q" or "p") and each other value encoded once (the same values recur: factors of pieces,
+    exact roots of several blocks); every call returns a new dict."""
+
+    def __init__(self):
+        self.memo = {}
+
+    def __call__(self, x):
+        if x.poly.degree() <= 0:
+            return str(x.poly[0])
+        key = _value_key(x)
+        if key not in self.memo:
+            self.memo[key] = exact(x)
+        return dict(self.memo[key])
+
+    def poly(self, p):
+        return [self(c) for c in p]
 
 
 def _data(weights, spectra, an, per_nu_max, real):
     N = weights.N
+    enc = _Encoder()
     blocks = []
     for s in spectra:
         entry = {
@@ -1309,10 +1340,10 @@ def _data(weights, spectra, an, per_nu_max, real):
             "derived": s.derived_from is not None,
             "derived_from": s.derived_from,
             "derivation": s.derivation,
-            "pieces": [{"indices": p, "label": _label(p), "charpoly": _poly_data(s.piece_charpolys[k])}
+            "pieces": [{"indices": p, "label": _label(p), "charpoly": enc.poly(s.piece_charpolys[k])}
                        for k, p in enumerate(s.pieces)],
             "centre_row_zero": s.centre_row_zero,
-            "exact_roots": [{"value": exact(r.value), "value_str": _exact_str(r.value), "multiplicity": r.multiplicity,
+            "exact_roots": [{"value": enc(r.value), "value_str": _exact_str(r.value), "multiplicity": r.multiplicity,
                              "by_piece": {str(k): m for k, m in sorted(r.by_piece.items())}} for r in s.exact_roots],
             "factors": [],
             "multiplicity_total": s.total_multiplicity(),
@@ -1321,7 +1352,7 @@ def _data(weights, spectra, an, per_nu_max, real):
             "certificates": s.certificates,
         }
         for f in s.factors:
-            fd = {"coeffs": _poly_data(f.coeffs), "degree": f.degree, "multiplicity": f.multiplicity,
+            fd = {"coeffs": enc.poly(f.coeffs), "degree": f.degree, "multiplicity": f.multiplicity,
                   "sources": f.sources, "prec": f.prec, "real_coefficients": f.real_coefficients,
                   "discs_disjoint": f.ok, "discs": []}
             if f.ok:

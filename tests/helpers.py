@@ -3,7 +3,7 @@
 import re
 from pathlib import Path
 
-from certify.scheme import SCHEMES_DIR
+from certify.model.scheme import SCHEMES_DIR
 
 PAPER_SCHEMES = ("li-ma-bao", "deng-ma", "novara-romani")
 VALENCES = [3] + list(range(5, 51))

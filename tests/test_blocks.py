@@ -6,10 +6,10 @@ from fractions import Fraction
 import numpy as np
 import pytest
 
-from certify.blocks import fourier_block, fourier_blocks, full_matrix
+from certify.model.blocks import fourier_block, fourier_blocks, full_matrix
 from certify.conditions import fourier_sum
-from certify.scheme import load_scheme
-from certify.topology import INDEX, POINTS
+from certify.model.scheme import load_scheme
+from certify.model.topology import INDEX, POINTS
 from helpers import PAPER_SCHEMES, VALENCES, charpoly, polymul
 
 # ---------------------------------------------------------------- N = 4: tensor product

@@ -4,12 +4,13 @@ from fractions import Fraction
 
 import pytest
 
-from certify.blocks import fourier_block
-from certify.charmap import (CHECKS, PATCHES, V37, characteristic_mesh, exact_rref, fast_inverse, net_keys,
-                             net_layout, net_values_exact, point_balls, subdominant_eigenvector)
+from certify.model.blocks import fourier_block
+from certify.charmap import characteristic_mesh, net_values_exact, point_balls, subdominant_eigenvector
+from certify.model.linalg import exact_rref, fast_inverse
+from certify.model.nets import CHECKS, PATCHES, V37, net_keys, net_layout
 from certify.conditions import fourier_sum
-from certify.scheme import load_scheme
-from certify.topology import INDEX, POINTS, normalize
+from certify.model.scheme import load_scheme
+from certify.model.topology import INDEX, POINTS, normalize
 from helpers import PAPER_SCHEMES, write_variant
 
 SAMPLE = [(s, N) for s in PAPER_SCHEMES for N in (3, 5, 6, 12)] + [("li-ma-bao", 47), ("deng-ma", 41)]

@@ -6,10 +6,10 @@ from pathlib import Path
 
 import pytest
 
-from certify.checker import verify_paths
+from certify.check.verify import verify_paths
 from certify.cli import main
-from certify.encode import content_hash
-from certify.scheme import SCHEMES_DIR
+from certify.model.canonical import content_hash
+from certify.model.scheme import SCHEMES_DIR
 from helpers import write_variant
 
 ARCHIVE = Path(__file__).resolve().parent.parent / "certificates"
@@ -45,7 +45,8 @@ def test_genuine_certificates_verify(certs, capsys):
     code, out = verify(certs, capsys, verbose=True)
     assert code == 0, out
     assert "3 of 3 certificates verified" in out
-    assert out.count("OK ") == 3 and "ok condition_5a" in out and "ok c1_spectrum" in out
+    assert out.count("OK ") == 3 and "condition_5a: Condition 5.a (i)-(iii), Section 5.3 -> replayed: holds" in out
+    assert "\n  c1_spectrum: " in out and "[scheme file: matches]" in out
 
 
 def claim(content, name):
@@ -130,7 +131,10 @@ def test_scheme_edited_after_certification(certs, tmp_path, capsys):
     f = schemes / "novara-romani.toml"
     f.write_text(f.read_text().replace('"79/256", "79/256"', '"80/256", "78/256"'))
     code, out = verify(certs / "novara-romani/N005.json", capsys, schemes=schemes)
-    assert code == 1 and "differs from the one certified" in out
+    assert code == 0 and "differs from the certified definition" in out     # verified against the embedded one
+    code = verify_paths([str(certs / "novara-romani/N005.json")], schemes_dir=schemes, strict=True)
+    out = capsys.readouterr().out
+    assert code == 1 and "FAIL" in out and "differs from the certified definition (--strict)" in out
 
 
 def test_archive_sample_verifies(capsys):
@@ -169,8 +173,8 @@ def test_summary_cannot_claim_what_the_claims_do_not_prove(certs, tmp_path, caps
         doc = json.loads(cert.read_text())
         doc["certificate"]["summary"][key] = True
         doc["content_sha256"] = content_hash(doc["certificate"])
-        forged = tmp_path / "forged" / "N005.json"
-        forged.parent.mkdir(exist_ok=True)
+        forged = tmp_path / "forged" / "variant" / "N005.json"
+        forged.parent.mkdir(parents=True, exist_ok=True)
         forged.write_text(json.dumps(doc))
         code, text = verify(forged, capsys, schemes=schemes)
         assert code == 1 and "summary: certified/c1/bounded_curvature disagree" in text, text
@@ -186,3 +190,25 @@ def test_removed_or_duplicated_claim_is_caught(certs, tmp_path, capsys):
         c["claims"].append(dict(claim(c, "1.a")))
     code, out = verify(tampered(certs, tmp_path, "novara-romani/N005.json", duplicate), capsys)
     assert code == 1 and "listed twice" in out
+
+
+def test_condition_5a_skipped_when_the_spectrum_rules_c1_out(tmp_path, capsys):
+    """The divergent variant (gamma_{2j} += (-1)^(j-1)/4 at N = 6: an eigenvalue ~1.863): convergence is
+    disproven, Condition 5.a is not run, the certificate says why and replays; claiming 5.a fails."""
+    path = write_variant(tmp_path, "novara-romani", [
+        (r'gamma = \{ default = "0", "1" = "81/256", "2" = "-9/256", "N" = "-9/256" \}',
+         'gamma = { default = "(-1)^(j-1)/4", "1" = "81/256 + 1/4", "2" = "-9/256 - 1/4", "N" = "-9/256 - 1/4" }')])
+    out = tmp_path / "out"
+    assert main(["--scheme", str(path), "--N", "6", "--out", str(out)]) == 1
+    table = capsys.readouterr().out
+    assert "not certified: convergence:" in table
+    cert = out / "variant" / "N006.json"
+    content = json.loads(cert.read_text())["certificate"]
+    c5 = claim(content, "condition_5a")
+    assert c5["result"] == "not proven" and c5["reason"].startswith("skipped: convergence does not hold")
+    assert claim(content, "regularity")["result"] == "not proven"
+    code, text = verify(cert, capsys)
+    assert code == 0 and "NOT certified" in text
+    forged = tampered(out, tmp_path / "f", "variant/N006.json", lambda c: claim(c, "condition_5a").__setitem__("result", True))
+    code, text = verify(forged, capsys)
+    assert code == 1 and "claim condition_5a: recorded result True, replay gives 'not proven'" in text

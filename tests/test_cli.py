@@ -10,6 +10,7 @@ import time
 import pytest
 
 from certify.cli import main, parse_valences
+from certify.model.canonical import content_hash
 from helpers import write_variant
 
 
@@ -51,9 +52,13 @@ def test_malformed_scheme_exit_2_names_file_and_weight(tmp_path):
     out = tmp_path / "out"
     r = run_cli("--scheme", str(path), "--N", "3,5..12", "--out", str(out))
     assert r.returncode == 2 and "Traceback" not in r.stderr
-    line = r.stderr.strip().splitlines()[-1]
-    assert str(path) in line and "beta_7 (j=4) at N=9: division by zero" in line
-    assert not out.exists()  # failed before any file was written
+    lines = r.stderr.strip().splitlines()
+    bad = [line for line in lines if line.startswith("certify: error:")]
+    assert len(bad) == 1 and str(path) in bad[0] and "beta_7 (j=4) at N=9: division by zero" in bad[0]
+    assert "(valence skipped)" in bad[0]
+    # the other valences still ran; nothing was written for N = 9
+    written = sorted(f.name for f in (out / "variant").glob("N*.json"))
+    assert written == [f"N{n:03d}.json" for n in (3, 5, 6, 7, 8, 10, 11, 12)]
 
 
 @pytest.mark.parametrize("edit, message", [
@@ -86,9 +91,21 @@ def test_run_writes_certificates_and_reuses_them(tmp_path, capsys):
     s = first["certificate"]["summary"]
     assert s["certified"] and s["scheme"] == "novara-romani" and s["N"] == 5
     assert set(s["conditions"]) == {"1.a", "2.a", "3.a", "4.a"}
-    # a second run reuses both
+    # a second run replays both with the checker (nothing is reported certified unreplayed)
     assert main(["--scheme", "novara-romani", "--N", "3,5", "--out", str(out)]) == 0
-    assert "0 computed" in capsys.readouterr().out
+    table = capsys.readouterr().out
+    assert "0 computed" in table and "2 replayed from existing certificates by the checker" in table
+    assert table.count("certified (replayed)") == 2
+    # a certificate edited by hand (summary flipped, hash recomputed) is not believed: it is recomputed
+    doc = json.loads(files[0].read_text())
+    doc["certificate"]["summary"]["reason"] = "edited"
+    doc["certificate"]["claims"][0]["result"] = False
+    doc["content_sha256"] = content_hash(doc["certificate"])
+    files[0].write_text(json.dumps(doc))
+    assert main(["--scheme", "novara-romani", "--N", "3,5", "--out", str(out)]) == 0
+    table = capsys.readouterr().out
+    assert "1 computed" in table and "1 replayed" in table
+    assert json.loads(files[0].read_text())["certificate"]["claims"][0]["result"] is True
     # --force recomputes, and the hashed content is byte-identical
     assert main(["--scheme", "novara-romani", "--N", "5", "--out", str(out), "--force"]) == 0
     again = json.loads(files[1].read_text())
@@ -115,7 +132,7 @@ def test_interrupted_run_is_completed_without_redoing(tmp_path):
     assert r.returncode == 0, r.stdout + r.stderr
     assert len(list(folder.glob("N*.json"))) == 10
     assert all(os.stat(folder / f).st_mtime_ns == t for f, t in mtimes.items())
-    assert f"{len(done)} unchanged" in r.stdout
+    assert f"{len(done)} replayed from existing certificates" in r.stdout
     assert not [f for f in folder.iterdir() if f.name.startswith(".")]  # no partial file left
 
 
@@ -136,10 +153,11 @@ NR_BETA = r'"1" = "81/256", "2" = "81/256", "3" = "\(N-38\)/\(512\*\(N-2\)\)", "
     # lambda no longer exactly 1/2 (A_1 = A_{N-1} = 5/8 + 2^-60, A_0 unchanged)
     ([(r'alpha = \{ default = "cos\(2\*pi\*\(j-1\)/N\)/\(4\*N\)", "1" = "1/2 \+ 1/\(4\*N\)" \}',
        'alpha = { default = "cos(2*pi*(j-1)/N)/(4*N) + 2^-60*cos(2*pi*(j-1)/N)", '
-       '"1" = "1/2 + 1/(4*N) + 2^-60" }')], "5", "1/2"),
-    # the eigenvector moves (B_0 unchanged): Condition 5.a fails, spectrum still proven
-    ([(NR_BETA, '"1" = "81/256 - 1/10", "2" = "81/256 - 1/10", "3" = "(N-38)/(512*(N-2)) + 1/10", '
-                '"N" = "(N-38)/(512*(N-2)) + 1/10"')], "5,7", "Condition 5.a"),
+       '"1" = "1/2 + 1/(4*N) + 2^-60" }')], "5", "2.a: A_1 != 5/8"),
+    # the eigenvector moves (B_0 unchanged, betas by 1/5): the characteristic map folds at N = 5, so
+    # neither Condition 5.a nor the interval Jacobian proves regularity; the spectrum is still proven
+    ([(NR_BETA, '"1" = "81/256 - 1/5", "2" = "81/256 - 1/5", "3" = "(N-38)/(512*(N-2)) + 1/5", '
+                '"N" = "(N-38)/(512*(N-2)) + 1/5"')], "5", "regularity: Condition 5.a route"),
 ])
 def test_negative_controls_are_not_certified(tmp_path, capsys, edits, valences, reason):
     path = write_variant(tmp_path, "novara-romani", edits)
@@ -169,6 +187,79 @@ def test_progress_bar_on_a_terminal_and_plain_lines_otherwise():
         bar.step("deng-ma", 5, summary, 0.1, False)
         bar.step("deng-ma", 6, {"certified": False}, 0.2, True)
     assert "\r[###############...............] 1/2 deng-ma N=5 certified" in tty.getvalue()
-    assert tty.getvalue().endswith("\n") and "NOT certified (cached)" in tty.getvalue()
+    assert tty.getvalue().endswith("\n") and "NOT certified (replayed, 0.20 s)" in tty.getvalue()
     assert plain.getvalue().splitlines() == ["1/2 deng-ma N=5: certified (0.10 s)",
-                                             "2/2 deng-ma N=6: NOT certified (cached)"]
+                                             "2/2 deng-ma N=6: NOT certified (replayed, 0.20 s)"]
+
+
+@pytest.mark.parametrize("name", ["../../x", "a/b", "Upper", "-dash", "x" * 65, "", "name with space"])
+def test_unsafe_scheme_name_is_refused_and_nothing_written(tmp_path, name):
+    path = write_variant(tmp_path, "novara-romani", [])
+    path.write_text(path.read_text().replace('name = "variant"', f'name = {json.dumps(name)}'))
+    out = tmp_path / "o" / "p"
+    r = run_cli("--scheme", str(path), "--N", "5", "--out", str(out))
+    assert r.returncode == 2 and "Traceback" not in r.stderr, r.stderr
+    assert r.stderr.strip().splitlines()[-1].startswith("certify: error:") and "not a safe name" in r.stderr
+    assert not (tmp_path / "o").exists() and not (tmp_path / "x").exists()
+
+
+def test_no_silent_overwrite_of_another_definition(tmp_path, capsys):
+    out = tmp_path / "certs"
+    orig = write_variant(tmp_path, "deng-ma", [], name="dm")
+    assert main(["--scheme", str(orig), "--N", "5,6", "--out", str(out)]) == 0
+    before = {f.name: f.read_bytes() for f in (out / "dm").glob("N*.json")}
+    edited = tmp_path / "edited" / "dm.toml"
+    edited.parent.mkdir()
+    edited.write_text(orig.read_text().replace('"2" = "-9/256"', '"2" = "-5/256"', 1))   # gamma_4, N >= 5
+    assert edited.read_text() != orig.read_text()
+    capsys.readouterr()
+    assert main(["--scheme", str(edited), "--N", "5,6", "--out", str(out)]) == 2
+    err = capsys.readouterr().err
+    line = err.strip().splitlines()[-1]
+    assert "another definition" in line and "gamma_4 (j=2): -9/256 -> -5/256" in line and "--out" in line
+    assert {f.name: f.read_bytes() for f in (out / "dm").glob("N*.json")} == before     # untouched
+    assert main(["--scheme", str(edited), "--N", "5", "--out", str(out), "--force"]) == 1
+    assert (out / "dm" / "N005.json").read_bytes() != before["N005.json"]
+
+
+def test_version_and_json_summary(tmp_path):
+    r = run_cli("--version")
+    assert r.returncode == 0 and r.stdout.strip() == f"certify {__import__('certify').__version__}"
+    r = run_cli("--scheme", "novara-romani", "--N", "5,6", "--out", str(tmp_path), "--json")
+    assert r.returncode == 0, r.stderr
+    doc = json.loads(r.stdout)
+    assert [(v["N"], v["certified"], v["subdominant"]) for v in doc["valences"]] == [(5, True, "1/2"), (6, True, "1/2")]
+    assert doc["errors"] == [] and doc["tool"]["name"] == "certify"
+
+
+def test_novara_romani_condition4_is_na_at_half_turn(tmp_path, capsys):
+    assert main(["--scheme", "novara-romani", "--N", "5,6", "--out", str(tmp_path)]) == 0
+    rows = {line.split()[1]: line for line in capsys.readouterr().out.splitlines() if line.startswith("novara")}
+    assert "n/a nu=N/2" in rows["6"] and "n/a" not in rows["5"]
+
+
+def test_check_against_names_the_weight_and_the_first_reason(tmp_path):
+    """The CI command: an edited copy of deng-ma (same name) is re-certified in a temporary folder and
+    compared with the shipped archive, which is not touched."""
+    from pathlib import Path
+    archive = Path(__file__).resolve().parent.parent / "certificates"
+    before = (archive / "deng-ma" / "N005.json").read_bytes()
+    same = tmp_path / "same" / "deng-ma.toml"
+    same.parent.mkdir()
+    same.write_text((archive.parent / "schemes" / "deng-ma.toml").read_text())
+    r = run_cli("check", "--scheme", str(same), "--N", "5,6", "--against", str(archive))
+    assert r.returncode == 0, r.stdout + r.stderr
+    assert "no change: deng-ma N = 5, 6" in r.stdout
+    edited = tmp_path / "edited" / "deng-ma.toml"
+    edited.parent.mkdir()
+    edited.write_text(same.read_text().replace('"3" = "1/512"', '"3" = "1/256"'))
+    r = run_cli("check", "--scheme", str(edited), "--N", "5,6", "--against", str(archive))
+    assert r.returncode == 1, r.stdout + r.stderr
+    assert "gamma_6 (j=3)" in r.stdout and "1/512 -> 1/256" in r.stdout
+    assert "certified -> not certified: 1.a: B_0+C_0 != 13/16" in r.stdout and "REGRESSED" in r.stdout
+    assert str(archive / "deng-ma") in r.stdout and "/tmp/certify-check-" not in r.stdout
+    r = run_cli("check", "--scheme", str(edited), "--N", "5", "--against", str(archive), "--json")
+    doc = json.loads(r.stdout)
+    assert r.returncode == 1 and doc["regressed"] is True
+    assert [w["label"] for w in doc["valences"][0]["weights"]] == ["gamma_6 (j=3)"]
+    assert (archive / "deng-ma" / "N005.json").read_bytes() == before

@@ -5,7 +5,7 @@ from fractions import Fraction
 import pytest
 
 from certify.conditions import fourier_sum, sigma, symmetry_claim, table3
-from certify.scheme import load_scheme
+from certify.model.scheme import load_scheme
 from helpers import PAPER_SCHEMES, VALENCES, write_variant
 
 Q = Fraction

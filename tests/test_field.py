@@ -5,8 +5,8 @@ from fractions import Fraction
 import mpmath
 import pytest
 
-from certify.field import field
-from certify.numtheory import sqrt_conductor
+from certify.model.field import field
+from certify.model.numtheory import sqrt_conductor
 
 
 def contains(ball, value):

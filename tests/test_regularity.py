@@ -10,18 +10,20 @@ import numpy as np
 import pytest
 from flint import arb, ctx, fmpq
 
-from certify.blocks import fourier_block
-from certify.charmap import CHECKS, _layout, point_balls, subdominant_eigenvector
+from certify.certificate import build_certificate
+from certify.model.blocks import fourier_block
+from certify.charmap import point_balls, subdominant_eigenvector
+from certify.model.nets import CHECKS, layout
 from certify.regularity import (INEQUALITIES, K_HI, K_LO, check_regularity, condition_5a, condition_5a_exact,
                                 exact_inequalities, inequality_matrix, initial_nets, le_K, nets_sha256, refine,
                                 replay, tree_levels)
-from certify.scheme import load_scheme
-from certify.topology import INDEX, POINTS, normalize
+from certify.model.scheme import load_scheme
+from certify.model.topology import INDEX, POINTS, normalize
 from helpers import PAPER_SCHEMES, VALENCES, write_variant
 
 K_FLOAT = 3 + 2 * 2 ** 0.5
 PAPER_DEPTH = {"li-ma-bao": 7, "deng-ma": 8, "novara-romani": 9}     # Section 6
-FOUND_DEPTH = {"li-ma-bao": 7, "deng-ma": 9, "novara-romani": 9}     # this reading (NOTES section 3)
+FOUND_DEPTH = {"li-ma-bao": 7, "deng-ma": 9, "novara-romani": 9}     # this reading (docs/reading-notes.md section 3)
 
 
 def _run(name, N, **kw):
@@ -35,10 +37,10 @@ def _run(name, N, **kw):
 @pytest.mark.parametrize("N", [3, 5, 6, 7, 12, 50])
 def test_paper_schemes_certified(name, N):
     w, r = _run(name, N)
-    assert r.summary["certified"], r.summary["reason"]
+    assert r.summary["passed"], r.summary["reason"]
     assert r.summary["checks"] == 24 and r.summary["max_depth"] <= 10
     names = [c.name for c in r.claims]
-    assert names == ["eigenvector", "condition_5a", "regularity"]
+    assert names == ["eigenvector", "condition_5a"]
     assert all(c.result is True for c in r.claims)
     json.dumps(r.data)                                   # JSON-serialisable
     assert len(r.data["checks"]) == 24
@@ -54,7 +56,7 @@ def test_full_sweep_depths(name):
     depths = {}
     for N in VALENCES:
         _, r = _run(name, N)
-        assert r.summary["certified"], (N, r.summary["reason"])
+        assert r.summary["passed"], (N, r.summary["reason"])
         depths[N] = r.summary["max_depth"]
     assert max(depths.values()) == FOUND_DEPTH[name]
     if name == "deng-ma":
@@ -64,7 +66,7 @@ def test_full_sweep_depths(name):
 def test_regular_valence4():
     """N = 4 regular weights: the mesh is the grid (x + iy)/(6 + 6i); all nets are linear, depth 0."""
     w, r = _run("regular", 4)
-    assert r.summary["certified"] and r.summary["max_depth"] == 0 and r.summary["leaves"] == 24
+    assert r.summary["passed"] and r.summary["max_depth"] == 0 and r.summary["leaves"] == 24
     F = w.field
     i = F.zeta(F.M // 4)
     for (x, y) in POINTS:
@@ -147,7 +149,7 @@ def test_initial_nets_enclose_exact_coordinates(name, N):
     grid = lambda k: arb(fmpq(k, 2 ** 40))
     with ctx.workprec(1000):
         for q, ((a, b), coord) in enumerate(CHECKS):
-            for m, row in enumerate(_layout(a, b)):
+            for m, row in enumerate(layout(a, b)):
                 for n, key in enumerate(row):
                     t = balls[key].real if coord == "x" else balls[key].imag
                     l, h = int(lo[q, m, n]), int(hi[q, m, n])
@@ -177,12 +179,12 @@ def test_negative_control_not_certified(tmp_path, N):
     assert fourier_sum(w, "beta", 0) == fourier_sum(base, "beta", 0)
     assert symmetry_claim(w).result is True
     r = check_regularity(w, fourier_block(w, 1))
-    assert not r.summary["certified"]
+    assert not r.summary["passed"]
     reason = r.summary["reason"]
     assert "patch (" in reason and (" x " in reason or " y " in reason)
     assert any(name in reason for name in INEQUALITIES)
-    c5, reg = r.claims[1], r.claims[2]
-    assert c5.result is False and reg.result == "not proven"
+    c5 = r.claims[1]
+    assert c5.result == "inconclusive"                   # a sufficient test that did not pass: no disproof
     failed = [c for c in r.data["checks"] if not c["passed"]]
     assert failed and all(c["failures"] and c["failures"][0]["inequality"] in INEQUALITIES for c in failed)
     json.dumps(r.data)
@@ -190,22 +192,25 @@ def test_negative_control_not_certified(tmp_path, N):
 
 @pytest.mark.parametrize("N", [5, 7])
 def test_asymmetric_rule_not_claimed(tmp_path, N):
-    """beta_1 + 1/100, beta_3 - 1/100: Condition 5.a still passes, but no regularity is claimed."""
+    """beta_1 + 1/100, beta_3 - 1/100: Condition 5.a still passes but proves nothing for an asymmetric
+    rule; regularity is proven by the interval Jacobian route alone."""
     path = write_variant(tmp_path, "novara-romani", [(r'"1" = "81/256", "2" = "81/256"',
                                                        '"1" = "81/256 + 1/100", "2" = "81/256 - 1/100"')], name="asym")
-    w = load_scheme(path).weights(N)
-    r = check_regularity(w, fourier_block(w, 1))
-    assert r.claims[1].result is True                    # Condition 5.a holds
-    assert r.claims[2].result == "not proven" and not r.summary["certified"]
-    assert "symmetric" in r.summary["reason"]
+    content, _ = build_certificate(load_scheme(path), N)
+    claims = {c["name"]: c for c in content["claims"]}
+    assert claims["condition_5a"]["result"] is True      # Condition 5.a holds
+    reg = claims["regularity"]
+    assert reg["values"]["symmetry"] is False and reg["values"]["jacobian"] is True
+    assert reg["result"] is True and reg["values"]["route"] == "jacobian" and content["summary"]["certified"]
+    assert content["summary"]["regularity"]["route"] == "jacobian"
 
 
 def test_max_depth_parameter():
     _, r = _run("novara-romani", 50, max_depth=8)
-    assert not r.summary["certified"] and "max_depth 8" in r.summary["reason"]
+    assert not r.summary["passed"] and "max_depth 8" in r.summary["reason"]
     assert any("x" in c["tree"] for c in r.data["checks"])
     _, r = _run("novara-romani", 50, max_depth=9)
-    assert r.summary["certified"] and r.summary["max_depth"] == 9
+    assert r.summary["passed"] and r.summary["max_depth"] == 9
 
 
 # ---------------------------------------------------------------- refinement
@@ -413,4 +418,4 @@ def test_replay_and_tree_strings():
 def test_run_quadtrees_budget():
     """A net budget turns the would-be-split nets into failed leaves and is named in the reason."""
     _, r = _run("novara-romani", 50, max_nets=100)
-    assert not r.summary["certified"] and "net budget" in r.summary["reason"]
+    assert not r.summary["passed"] and "net budget" in r.summary["reason"]

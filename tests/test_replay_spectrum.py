@@ -1,4 +1,4 @@
-"""Tests of certify.replay_spectrum: the checker's replay of the spectrum data and claims."""
+"""Tests of certify.check.replay_spectrum: the checker's replay of the spectrum data and claims."""
 
 import ast
 import dataclasses
@@ -9,13 +9,14 @@ from pathlib import Path
 
 import pytest
 
-import certify.replay_spectrum as rs
-from certify.blocks import fourier_block, fourier_blocks
+import certify.check.replay_spectrum as rs
+from certify.model.blocks import fourier_block, fourier_blocks
 from certify.certificate import _claim_json
-from certify.replay import CheckFailure, Replay
-from certify.field import CyclotomicNumber, field
-from certify.numtheory import is_prime
-from certify.scheme import load_scheme
+from certify.check.errors import CheckFailure
+from certify.check.replay import Replay
+from certify.model.field import CyclotomicNumber, field
+from certify.model.numtheory import is_prime
+from certify.model.scheme import load_scheme
 from certify.spectrum import analyse_spectrum, charpoly
 
 SAMPLE = [(s, N) for s in ("li-ma-bao", "deng-ma", "novara-romani") for N in (3, 5, 6)] + [
@@ -156,7 +157,7 @@ def _control(tmp_path, name, N, max_prec=2048):
     lines = []
     for line in NR_TOML.read_text().splitlines():
         if line.startswith("name ="):
-            line = f'name = "{name}"'
+            line = f'name = "{name}"' + ("\ncomplex_weights = true" if name == "complexgamma" else "")
         for family, spec in CONTROLS.get(name, {}).items():
             if line.startswith(f"{family} = {{"):
                 line = f"{family} = {spec}"

@@ -4,7 +4,7 @@ from fractions import Fraction
 
 import pytest
 
-from certify.scheme import SchemeError, load_scheme
+from certify.model.scheme import SchemeError, load_scheme
 from helpers import PAPER_SCHEMES, write_variant
 
 
@@ -87,3 +87,80 @@ def test_hash_is_of_canonical_form(tmp_path):
     assert load_scheme(path).sha256() == s.sha256()
     path = write_variant(tmp_path, "novara-romani", [(r'"79/256"', '"79/257"')], name="novara-romani")
     assert load_scheme(path).sha256() != s.sha256()
+
+
+# -- types, limits and complex weights -----------------------------------------------------------------
+
+import tomllib
+
+from certify.model.scheme import MAX_VALENCE, SCHEMES_DIR, scheme_from_data, scheme_from_text
+
+
+def definition():
+    return tomllib.loads((SCHEMES_DIR / "novara-romani.toml").read_text())
+
+
+def edited(edit):
+    data = definition()
+    edit(data)
+    return data
+
+
+@pytest.mark.parametrize("edit, message", [
+    (lambda d: d.update(format=True), "'format = 1' is required"),
+    (lambda d: d.update(complex_weights=1), "complex_weights must be true or false"),
+    (lambda d: d["valence"].update({3: d["valence"].pop("3")}), "a valence must be an integer in 3..1000"),
+    (lambda d: d["valence"].update({"٣": d["valence"].pop("3")}), "a valence must be an integer in 3..1000"),
+    (lambda d: d["valence"].update({"1001": d["valence"].pop("3")}), "[valence.1001]: a valence must be an integer"),
+    (lambda d: d["valence"]["general"].update(min_N=True), "min_N must be an integer in 3..1000 (MAX_VALENCE), not True"),
+    (lambda d: d["valence"]["general"].update(min_N=2 ** 200), "not an integer of 201 bits"),
+    (lambda d: d["valence"]["3"].update(reconstructed="beta"), "reconstructed must be a list of family names"),
+    (lambda d: d["valence"]["3"].update(reconstructed=["delta"]), 'reconstructed names an unknown family "delta"'),
+    (lambda d: d["valence"]["3"].update(notes=[[["x"]]]), "notes must be a string"),
+    (lambda d: d["valence"]["3"]["beta"].__setitem__(0, [[1]]), "beta_1 (j=1): expected an expression string, found list"),
+    (lambda d: d["valence"]["general"]["beta"].update({str(k): "0" for k in range(4, 1005)}),
+     "beta has 1006 entries, more than a default and 1000 (MAX_VALENCE) overrides"),
+    (lambda d: d["valence"]["general"]["beta"].update({"a\nb": "0"}), 'beta["a\\nb"]: bad index expression'),
+])
+def test_definition_types_and_limits(edit, message):
+    with pytest.raises(SchemeError) as info:
+        scheme_from_data(edited(edit), "<def>")
+    assert "\n" not in str(info.value) and message in str(info.value)
+
+
+def test_valences_beyond_max_valence_are_refused():
+    s = load_scheme("novara-romani")
+    for N in (MAX_VALENCE + 1, 10 ** 9, "5", 5.0, True):
+        with pytest.raises(SchemeError, match=r"valences are integers up to 1000 \(MAX_VALENCE\)"):
+            s.weights(N)
+    assert s.defines(MAX_VALENCE)
+
+
+def test_index_messages_show_the_text_written(tmp_path):
+    for index, shown in (("1.5", 'the index "1.5" is 3/2, not an integer'), ("N/2", 'the index "N/2" is 5/2, not an integer'),
+                         ("N+1", 'the index "N+1" is 6, outside 1..5'), ("2-N", 'the index "2-N" is -3, outside 1..5')):
+        path = write_variant(tmp_path, "novara-romani", [(r'"N" = "\(N-38\)', f'"{index}" = "(N-38)')])
+        with pytest.raises(SchemeError) as info:
+            load_scheme(path).weights(5)
+        assert f"[valence.general] beta[{index}] at N=5: {shown}" in str(info.value)
+
+
+def test_complex_weights_key():
+    text = (SCHEMES_DIR / "novara-romani.toml").read_text()
+    complex_text = text.replace('"3" = "(N-38)/(512*(N-2))"', '"3" = "(N-38)/(512*(N-2)) + sqrt(-1)/1024"')
+    with pytest.raises(SchemeError, match=r"weight beta_5 \(j=3\) at N=6 is not real"):
+        scheme_from_text(complex_text).weights(6)
+    allowed = scheme_from_text(complex_text.replace("format = 1", "format = 1\ncomplex_weights = true"))
+    w = allowed.weights(6)
+    F = w.field
+    assert w.beta(3) == F(Fraction(-32, 2048)) + F.root_of_unity(Fraction(1, 4)) / 1024
+    assert w.beta(4).to_fraction() == Fraction(-9, 512)
+    assert allowed.sha256() != scheme_from_text(complex_text).sha256()   # the declaration is part of the definition
+    declared_real = scheme_from_text(text.replace("format = 1", "format = 1\ncomplex_weights = false"))
+    assert declared_real.weights(6).beta(3) == load_scheme("novara-romani").weights(6).beta(3)
+
+
+def test_real_weights_not_real_by_construction_are_decided_exactly():
+    text = (SCHEMES_DIR / "novara-romani.toml").read_text()
+    text = text.replace('"3" = "(N-38)/(512*(N-2))"', '"3" = "(N-38)/(512*(N-2)) + sqrt(-2)*sqrt(-8) + 4"')
+    assert scheme_from_text(text).weights(7).beta(3).to_fraction() == Fraction(-31, 2560)

@@ -8,12 +8,13 @@ import numpy as np
 import pytest
 from flint import fmpq, fmpq_mat, fmpq_poly
 
-from certify.blocks import fourier_block, fourier_blocks, full_matrix
-from certify.encode import decode_ball, decode_exact_coeffs
-from certify.field import field
-from certify.scheme import load_scheme
+from certify.model.blocks import fourier_block, fourier_blocks, full_matrix
+from certify.check.decode import ball, exact_coeffs
+from certify.model.field import field
+from certify.model.scheme import load_scheme
 from certify.spectrum import (analyse_spectrum, block_spectrum, decimal_up, modular_coprime,
-                              modular_squarefree, poly_mul, squarefree_decomposition)
+                              modular_squarefree, squarefree_decomposition)
+from certify.model.poly import poly_mul
 
 SCHEMES = ("li-ma-bao", "deng-ma", "novara-romani")
 VALENCES = [3] + list(range(5, 51))
@@ -139,7 +140,7 @@ def _check_scheme(scheme, N):
     assert claim(res, "eta_multiplicity").result is (m == (2 * N - 4 if N % 2 else 2 * N - 3))
     eta_nus = set(claim(res, "bounded_curvature_spectrum").values["eta_fourier_indices"])
     assert ({0} <= eta_nus) if N == 3 else ({0, 2, N - 2} <= eta_nus)
-    # NOTES section 4: A_nu = 1/2 makes 1/4 a double root of K1 with a 2x2 Jordan block
+    # docs/reading-notes.md section 4: A_nu = 1/2 makes 1/4 a double root of K1 with a 2x2 Jordan block
     jordan = claim(res, "jordan_eta").values["per_nu"]
     assert 2 in jordan["0"]["jordan_blocks"] and "K1" in jordan["0"]["pieces"]
     assert claim(res, "jordan_eta").values["semisimple"] is False
@@ -173,7 +174,7 @@ NOTES_PIECES = [[0], [1, 3], [2, 4, 5, 6], [7], [8, 9, 11, 12], [10]]   # centre
 
 
 def _check_pieces(spec):
-    """NOTES section 4: the only pieces are these six and single points with zero diagonal."""
+    """docs/reading-notes.md section 4: the only pieces are these six and single points with zero diagonal."""
     pieces = sorted(spec.pieces)
     assert [p for p in pieces if p in NOTES_PIECES] == sorted(NOTES_PIECES)
     for p in pieces:
@@ -247,7 +248,7 @@ def test_certificate_data_replays_without_flint():
         for f in blk["factors"]:
             coeffs = []
             for c in f["coeffs"]:
-                M, q = decode_exact_coeffs(c)
+                M, q = exact_coeffs(c, "c")
                 val = iv.mpc(0)
                 for k, a in enumerate(q):
                     if a:
@@ -255,8 +256,8 @@ def test_certificate_data_replays_without_flint():
                         val += (iv.mpf(a.numerator) / a.denominator) * iv.mpc(iv.cos(ang), iv.sin(ang))
                 coeffs.append(val)
             d = f["degree"]
-            centres = [(decode_ball(disc["centre"]["re"])[0], decode_ball(disc["centre"]["im"])[0]) for disc in f["discs"]]
-            radii = [decode_ball(disc["radius"])[1] for disc in f["discs"]]
+            centres = [(ball(disc["centre"]["re"], "re")[0], ball(disc["centre"]["im"], "im")[0]) for disc in f["discs"]]
+            radii = [ball(disc["radius"], "r")[1] for disc in f["discs"]]
             for i, (cx, cy) in enumerate(centres):
                 z = iv.mpc(iv.mpf(cx.numerator) / cx.denominator, iv.mpf(cy.numerator) / cy.denominator)
                 val = coeffs[-1]
@@ -285,7 +286,7 @@ def _variant(tmp_path, name, **families):
     lines = []
     for line in NR_TOML.read_text().splitlines():
         if line.startswith("name ="):
-            line = f'name = "{name}"'
+            line = f'name = "{name}"' + ("\ncomplex_weights = true" if name == "complexgamma" else "")
         for family, spec in families.items():
             if line.startswith(f"{family} = {{"):
                 line = f"{family} = {spec}"

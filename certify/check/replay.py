@@ -1,22 +1,19 @@
-"""The state a claim replay works on, and the failure it raises (see :mod:`certify.checker`)."""
+"""The state a claim replay works on (see :mod:`certify.check.verify`)."""
 
-from .blocks import fourier_blocks
-from .encode import decode_exact_coeffs
+from ..model.blocks import fourier_blocks
+from .decode import exact_coeffs
+from .errors import CheckFailure
 
-__all__ = ["CheckFailure", "Replay", "decode_element", "expect"]
-
-
-class CheckFailure(Exception):
-    """A claim that does not replay; the message names the claim."""
+__all__ = ["Replay", "decode_element"]
 
 
-def decode_element(obj, F):
-    """An encoded exact number as an element of F (its M must divide F's M)."""
-    M, coeffs = decode_exact_coeffs(obj)
+def decode_element(obj, F, what="an exact value"):
+    """An encoded exact number as an element of F (validated; its M must divide F's M)."""
+    M, coeffs = exact_coeffs(obj, what)
     if M == 1:
         return F(coeffs[0])
     if F.M % M:
-        raise CheckFailure(f"an exact value lives in Q(zeta_{M}), not in Q(zeta_{F.M})")
+        raise CheckFailure(f"{what}: lives in Q(zeta_{M}), not in Q(zeta_{F.M})")
     step = F.M // M
     total = F.zero
     for k, c in enumerate(coeffs):
@@ -50,9 +47,5 @@ class Replay:
     def value(self, claim, label):
         if label not in claim.get("values", {}):
             raise CheckFailure(f"claim {claim['name']}: value {label} is missing")
-        return decode_element(claim["values"][label], self.F)
+        return decode_element(claim["values"][label], self.F, f"claim {claim['name']}: value {label}")
 
-
-def expect(condition, message):
-    if not condition:
-        raise CheckFailure(message)

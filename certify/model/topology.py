@@ -1,8 +1,8 @@
-"""Sector topology and stencils of the local subdivision matrix (NOTES section 1).
+"""Sector topology and stencils of the local subdivision matrix (docs/reading-notes.md section 1).
 
 Grid points of sector s are (x, y) with x >= 1, y >= 0 in that sector's coordinates;
 the centre P0 is the origin.  :func:`normalize` maps any (x, y) written in one
-sector's coordinates to (sector offset, point) by the rules of NOTES section 1.
+sector's coordinates to (sector offset, point) by the rules of docs/reading-notes.md section 1.
 The 42 points with 1 <= x <= 6, 0 <= y <= 6 of one sector, ring by ring, are
 :data:`POINTS` (the order of v_1..v_42 in step 4 of Section 5.3); index 0 is the
 centre in every 43-vector.

@@ -24,10 +24,25 @@ from functools import lru_cache
 
 from flint import acb, arb, ctx, fmpq, fmpq_poly, fmpz_poly
 
-from .expr import ExpressionError, evaluate
-from .numtheory import sqrt_up_to_sign
+from .expr import MAX_CONDUCTOR, ExpressionError, evaluate
+from .numtheory import prime_factors, sqrt_up_to_sign
 
 __all__ = ["CyclotomicField", "CyclotomicNumber", "field", "BallArithmetic", "evaluate_ball"]
+
+
+_WORD_BITS = 64
+_LINEAR = 16          # per coefficient word of a sum, a negation or a rational multiple
+_PRODUCT = 150        # per coefficient word of a product of polynomials, before its remainder
+_REDUCE = 2500        # per coefficient word of a dense polynomial beyond the degree, in a remainder modulo Phi_M
+_MONOMIAL = 500       # per coefficient of zeta^k beyond the degree (the remainder of a monomial)
+_INVERSE = 16         # per phi(M) * (bits of the inverse), for an extended gcd with Phi_M
+_ENCLOSE = 3000       # per power of zeta enclosed in a ball
+_CALL = 50000         # per root of unity or trigonometric value: the interpreter's overhead
+
+
+def _words(length, bits):
+    """Machine words of `length` coefficients of `bits` bits."""
+    return max(length, 1) * (1 + bits // _WORD_BITS)
 
 
 def _as_fmpq(q):
@@ -41,11 +56,13 @@ class CyclotomicField:
     """The field Q(zeta_M) with zeta_M = exp(2 pi i / M); use :func:`field` to share instances."""
 
     def __init__(self, M):
-        if M < 1:
-            raise ValueError("M must be a positive integer")
+        if not 1 <= M <= MAX_CONDUCTOR:
+            raise ValueError(f"M must be an integer in 1..{MAX_CONDUCTOR} (MAX_CONDUCTOR), not {M}")
         self.M = M
         self.modulus = fmpq_poly(fmpz_poly.cyclotomic(M))
         self.degree = self.modulus.degree()
+        # log2 of the Euclidean norm of Phi_M, rounded up (for the bound in inverse_bits)
+        self._log2_modulus_norm = (sum(int(c) ** 2 for c in self.modulus.numer().coeffs()).bit_length() + 1) // 2
         self.zero = CyclotomicNumber(self, fmpq_poly([]))
         self.one = CyclotomicNumber(self, fmpq_poly([1]))
 
@@ -70,7 +87,7 @@ class CyclotomicField:
     def zeta(self, k):
         """zeta_M^k for any integer k (exact)."""
         k %= self.M
-        return CyclotomicNumber(self, fmpq_poly([0] * k + [1]) % self.modulus)
+        return CyclotomicNumber(self, fmpq_poly([1]).left_shift(k) % self.modulus)
 
     def root_of_unity(self, turns):
         """exp(2 pi i * turns) for a rational number of turns whose denominator divides M."""
@@ -80,20 +97,22 @@ class CyclotomicField:
         return self.zeta(t.numerator)
 
     def cos_turns(self, turns):
-        """cos(2 pi * turns) exactly, as (z + 1/z) / 2."""
-        z = self.root_of_unity(turns)
-        return (z + z.conj()) * self(Fraction(1, 2))
+        """cos(2 pi * turns) exactly, as (z + 1/z) / 2 with z = exp(2 pi i turns)."""
+        t = Fraction(turns)
+        return (self.root_of_unity(t) + self.root_of_unity(-t)) * self(Fraction(1, 2))
 
     def sin_turns(self, turns):
-        """sin(2 pi * turns) exactly, as (z - 1/z) / (2i); needs 4 | M."""
-        z = self.root_of_unity(turns)
-        i = self.root_of_unity(Fraction(1, 4))
-        return (z - z.conj()) * (i * self(2)).inverse()
+        """sin(2 pi * turns) exactly, as (z - 1/z) / (2i) = (i/z - i z) / 2 with z = exp(2 pi i turns),
+        i = exp(2 pi i / 4); needs 4 | M."""
+        t = Fraction(turns)
+        quarter = Fraction(1, 4)
+        return (self.root_of_unity(quarter - t) - self.root_of_unity(quarter + t)) * self(Fraction(1, 2))
 
+    @lru_cache(maxsize=256)
     def sqrt_rational(self, q):
         """The principal square root of a rational q, exactly (needs sqrt_conductor(q) | M).
 
-        Built from Gauss sums (:func:`certify.numtheory.sqrt_up_to_sign`); the sign is fixed by a
+        Built from Gauss sums (:func:`certify.model.numtheory.sqrt_up_to_sign`); the sign is fixed by a
         rigorous ball evaluation and the square is checked exactly, so the result is proven
         to be the principal root (real part > 0, or imaginary part > 0 for q < 0).
         """
@@ -104,6 +123,79 @@ class CyclotomicField:
         if root * root != self(q):
             raise ArithmeticError(f"internal error: sqrt({q}) construction failed")
         return root
+
+    # -- sizes and work estimates, for the bounded evaluation of certify.model.expr ------------------
+    # A work estimate is a deterministic function of the operands' sizes (so a limit on it gives the
+    # same verdict on every machine), in units of about a nanosecond of the development machine;
+    # the constants _LINEAR ... _ENCLOSE were measured for every operation at M <= 20000.
+    @staticmethod
+    def size(x):
+        """(length, bits) of an element: its number of stored coefficients, and the largest bit length
+        of a numerator coefficient or of the common denominator (x = sum_k n_k zeta^k / d)."""
+        p = x.poly
+        return p.length(), max(p.numer().height_bits(), p.denom().bit_length())
+
+    def inverse_bits(self, x):
+        """An upper bound on the bits (as in :meth:`size`) of 1/x, for a nonzero x, known before computing it.
+
+        With x = X/d: 1/x = d*S/R where S X + T Phi_M = R is the resultant relation; the coefficients
+        of S and R are minors of the Sylvester matrix of X and Phi_M, bounded by Hadamard's
+        inequality: |minor| <= ||X||^phi(M) * ||Phi_M||^deg(X) (Euclidean norms, ||X|| <= sqrt(len) 2^h).
+        """
+        length, bits = self.size(x)
+        if length <= 1:
+            return bits
+        log2_norm = bits + (length.bit_length() + 1) // 2
+        return self.degree * log2_norm + (length - 1) * self._log2_modulus_norm + bits + 1
+
+    def work_sum(self, a, b):
+        """Estimated work of a + b or a - b."""
+        (la, ha), (lb, hb) = self.size(a), self.size(b)
+        return _LINEAR * (_words(la, ha) + _words(lb, hb) + _words(max(la, lb), ha + hb + 1))
+
+    def work_product(self, a, b):
+        """Estimated work of a * b: a rational factor scales; otherwise a product of la + lb - 1
+        coefficients of about ha + hb bits, and its remainder modulo Phi_M."""
+        (la, ha), (lb, hb) = self.size(a), self.size(b)
+        if la <= 1 or lb <= 1:
+            return _LINEAR * (_words(la, ha) + _words(lb, hb) + _words(max(la, lb), ha + hb))
+        length, words = la + lb - 1, 1 + (ha + hb + min(la, lb).bit_length()) // _WORD_BITS
+        return _PRODUCT * length * words + _REDUCE * max(length - self.degree, 0) * words
+
+    def work_inverse(self, x):
+        """Estimated work of 1/x: a division for a rational x; otherwise an extended gcd with Phi_M,
+        whose cost grows like phi(M) times the size of its result (at most :meth:`inverse_bits`)."""
+        length, bits = self.size(x)
+        if length <= 1:
+            return _LINEAR * 4 * _words(1, bits)
+        return _INVERSE * self.degree * self.inverse_bits(x)
+
+    def work_conj(self, x):
+        """Estimated work of x.conj() (a remainder of M + 1 coefficients modulo Phi_M)."""
+        length, bits = self.size(x)
+        words = 1 + bits // _WORD_BITS
+        return _LINEAR * 2 * length * words + _REDUCE * max(self.M + 1 - self.degree, 0) * words
+
+    def _work_zeta(self, k):
+        """Estimated work of zeta(k): a monomial reduced modulo Phi_M."""
+        return _LINEAR * self.degree + _MONOMIAL * max(k % self.M + 1 - self.degree, 0) + _CALL // 4
+
+    def work_trig(self, turns, sine=False):
+        """Estimated work of cos_turns(turns) (or sin_turns): two roots of unity and a sum."""
+        t = Fraction(turns)
+        shifts = (Fraction(1, 4) - t, Fraction(1, 4) + t) if sine else (t, -t)
+        return sum(self._work_zeta((u * self.M).numerator) for u in shifts) + _LINEAR * 4 * self.degree + _CALL
+
+    def work_sqrt(self, d):
+        """Estimated work of sqrt_rational(d) for a squarefree integer d (|d| <= M): a Gauss sum of
+        p - 1 roots of unity for each prime p | d, their product, a ball enclosure of the result
+        (its sign) and the exact check of its square."""
+        work, length = 0, self.degree
+        for p in prime_factors(abs(d)):
+            work += sum(self._work_zeta(k * self.M // p) + _LINEAR * 2 * length for k in range(1, p))
+            work += _PRODUCT * 2 * length + _REDUCE * length
+        words = 2 + abs(d).bit_length() // _WORD_BITS
+        return work + _ENCLOSE * length + (_PRODUCT + _REDUCE) * 2 * length * words
 
     @lru_cache(maxsize=64)
     def _zeta_powers(self, prec):
@@ -218,13 +310,16 @@ class CyclotomicNumber:
         return self.poly.is_zero()
 
     def conj(self):
-        """Complex conjugate: zeta -> zeta^-1 (exact)."""
-        M = self.field.M
-        coeffs = self.poly.coeffs()
-        out = [fmpq(0)] * M
-        for k, c in enumerate(coeffs):
-            out[(-k) % M] += c
-        return CyclotomicNumber(self.field, fmpq_poly(out) % self.field.modulus)
+        """Complex conjugate: zeta -> zeta^-1 (exact).
+
+        For x = sum_{k<=d} c_k zeta^k: conj(x) = zeta^-d * sum_k c_k zeta^(d-k) = zeta^(M-d) * rev(x)(zeta).
+        """
+        p = self.poly
+        d = p.degree()
+        if d <= 0:
+            return self
+        reverse = fmpq_poly(p.numer().coeffs()[::-1], p.denom())
+        return CyclotomicNumber(self.field, reverse.left_shift(self.field.M - d) % self.field.modulus)
 
     def is_real(self):
         return self.conj() == self
@@ -318,6 +413,29 @@ class BallArithmetic:
     @staticmethod
     def sqrt_rational(q):
         return acb(fmpq(q.numerator, q.denominator)).sqrt()
+
+    @staticmethod
+    def size(x):
+        """(1, 0): a ball has fixed precision, no coefficient growth."""
+        return 1, 0
+
+    @staticmethod
+    def work_sum(a, b):
+        return 1
+
+    work_product = work_sum
+
+    @staticmethod
+    def work_inverse(x):
+        return 1
+
+    @staticmethod
+    def work_trig(turns, sine=False):
+        return 1
+
+    @staticmethod
+    def work_sqrt(d):
+        return 1
 
     @staticmethod
     def is_zero(x):

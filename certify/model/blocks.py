@@ -1,14 +1,14 @@
 """Fourier blocks S-hat_nu of the local subdivision matrix (Section 3, eqs. (3.1)-(3.3)).
 
 The local subdivision matrix S^[N] of size 42N+1 maps the 42 points of each sector
-(rings 1..6, :data:`certify.topology.POINTS`) and the centre to their refined
+(rings 1..6, :data:`certify.model.topology.POINTS`) and the centre to their refined
 positions.  It is block-circulant, and its discrete Fourier transform gives the
 43x43 blocks
 
     S-hat_nu = sum_k R_k omega^(k nu),   omega = exp(2 pi i / N),
 
 where R_k holds the weights with which a fine point of sector 0 uses the coarse
-points of sector k (NOTES section 1).  The centre row of S-hat_nu is
+points of sector k (docs/reading-notes.md section 1).  The centre row of S-hat_nu is
 (delta_{nu,0}, 0, ..., 0) and its centre column is w delta_{nu,0} (3.3).  The spectrum of
 S^[N] is the union of the spectra of the blocks, less one zero (the centre entry
 w_{0,nu} = 0) of each block nu != 0.
@@ -20,11 +20,13 @@ structural (an entry is zero exactly when ``is_zero()`` says so).
 
 from dataclasses import dataclass
 
-from flint import acb_mat, ctx
+from flint import acb_mat, ctx, fmpq_poly
 
+from .poly import element
 from .topology import CENTRE, INDEX, POINTS, stencil
 
-__all__ = ["Block", "FourierBlocks", "dependency_pieces", "fourier_block", "fourier_blocks", "full_matrix", "SIZE"]
+__all__ = ["Block", "FourierBlocks", "dependency_pieces", "fourier_block", "fourier_blocks", "fourier_sums",
+           "full_matrix", "SIZE"]
 
 SIZE = len(POINTS) + 1  # 43
 
@@ -50,12 +52,19 @@ def _sector_stencils(weights):
 
 @dataclass(frozen=True)
 class Block:
-    """One exact 43x43 Fourier block S-hat_nu."""
+    """One exact 43x43 Fourier block S-hat_nu.  ``support[i]``: the columns j of the exactly nonzero
+    entries of row i (decided by ``is_zero``; computed from the rows when not given)."""
 
     N: int
     nu: int
     field: object
     rows: tuple  # rows[i][j]: exact entry
+    support: tuple = None
+
+    def __post_init__(self):
+        if self.support is None:
+            object.__setattr__(self, "support", tuple(tuple(j for j, e in enumerate(row) if not e.is_zero())
+                                                      for row in self.rows))
 
     def entry(self, i, j):
         return self.rows[i][j]
@@ -85,7 +94,7 @@ def dependency_pieces(block, indices=None):
     """
     nodes = list(range(block.size()) if indices is None else indices)
     inside = set(nodes)
-    succ = {i: [j for j in nodes if j in inside and not block.rows[i][j].is_zero()] for i in nodes}
+    succ = {i: [j for j in block.support[i] if j in inside] for i in nodes}
     index, low, on_stack, stack, out = {}, {}, set(), [], []
 
     def visit(v):  # recursion depth <= 43
@@ -114,22 +123,71 @@ def dependency_pieces(block, indices=None):
     return out
 
 
+def _grouped_terms(weights, stencils=None):
+    """Per row i, in column order: (j, value, terms) with terms = [(k, polynomial in zeta of R_k[i][j])],
+    R_k[i][j] the sum of the weights of the stencil terms (value, k, j); ``value`` is that sum when it
+    does not depend on nu (only sector k = 0 contributes), else None.  The centre column (j = 0) is
+    the sum over all sectors (it is used for nu = 0 only, (3.3))."""
+    stencils = stencils or _sector_stencils(weights)
+    out = []
+    for terms in stencils:
+        cols = {}
+        for value, k, col in terms:
+            by_k = cols.setdefault(col, {})
+            key = 0 if col == 0 else k
+            by_k[key] = by_k[key] + value if key in by_k else value
+        out.append([(col, by_k[0] if set(by_k) == {0} else None, [(k, v.poly) for k, v in by_k.items()])
+                    for col, by_k in sorted(cols.items())])
+    return out
+
+
+def _block_from_terms(weights, nu, grouped):
+    """S-hat_nu from the grouped terms: entry (i, j) = sum_k R_k[i][j] omega^(k nu), omega^(k nu) =
+    zeta_M^(k nu M / N); each product by a power of zeta is a shift of the polynomial in zeta, the
+    sum is reduced once modulo Phi_M (:func:`certify.model.poly.element`): the same exact entry as
+    the sum of field products."""
+    N, F = weights.N, weights.field
+    M, step = F.M, F.M // N
+    zero = F.zero
+    rows, support = [], []
+    for cols in grouped:
+        row = [zero] * SIZE
+        for col, value, terms in cols:
+            if value is not None:
+                if col or nu == 0:
+                    row[col] = value
+                continue
+            raw = fmpq_poly()
+            for k, p in terms:
+                s = step * k * nu % M
+                raw += p.left_shift(s) if s else p
+            row[col] = element(F, raw)
+        rows.append(tuple(row))
+        support.append(tuple(col for col, _, _ in cols if not row[col].is_zero()))
+    return Block(N, nu, F, tuple(rows), tuple(support))
+
+
 def fourier_block(weights, nu, stencils=None):
     """The exact block S-hat_nu of the scheme's weights at valence weights.N."""
+    return _block_from_terms(weights, nu, _grouped_terms(weights, stencils))
+
+
+def fourier_sums(weights, family, nus=None):
+    """[X_nu for nu in nus] (default nu = 0..N-1) with X_nu = sum_j w_j omega^((j-1) nu), the A_nu, B_nu,
+    C_nu of (3.2) for family alpha, beta, gamma, exactly: each term is the polynomial in zeta of w_j
+    shifted by (j-1) nu M/N, and the sum is reduced once modulo Phi_M (the same elements as the
+    sums of field products)."""
     N, F = weights.N, weights.field
-    stencils = stencils or _sector_stencils(weights)
-    omega_powers = [F.zeta(F.M // N * k * nu) for k in range(N)]  # omega^(k nu)
-    rows = []
-    for i, terms in enumerate(stencils):
-        row = [F.zero] * SIZE
-        for value, k, col in terms:
-            if col == 0:
-                if nu == 0:
-                    row[0] = row[0] + value
-            else:
-                row[col] = row[col] + value * omega_powers[k]
-        rows.append(tuple(row))
-    return Block(N, nu, F, tuple(rows))
+    M, step = F.M, F.M // N
+    terms = [(j, w.poly) for j, w in enumerate(weights.values[family]) if not w.is_zero()]
+    out = []
+    for nu in range(N) if nus is None else nus:
+        raw = fmpq_poly()
+        for j, p in terms:
+            s = step * j * nu % M
+            raw += p.left_shift(s) if s else p
+        out.append(element(F, raw))
+    return out
 
 
 class FourierBlocks:
@@ -137,7 +195,7 @@ class FourierBlocks:
 
     def __init__(self, weights):
         self.weights = weights
-        self._stencils = _sector_stencils(weights)
+        self._grouped = _grouped_terms(weights)
         self._blocks = {}
 
     def __len__(self):
@@ -147,7 +205,7 @@ class FourierBlocks:
         if not 0 <= nu < self.weights.N:
             raise IndexError(nu)
         if nu not in self._blocks:
-            self._blocks[nu] = fourier_block(self.weights, nu, self._stencils)
+            self._blocks[nu] = _block_from_terms(self.weights, nu, self._grouped)
         return self._blocks[nu]
 
     def __iter__(self):

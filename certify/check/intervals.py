@@ -6,7 +6,7 @@ encloses rigorously and which are then converted to exact Fractions.
 
 :class:`Box` is a rectangular complex interval [a, b] + i [c, d].
 
->>> from certify.field import field
+>>> from certify.model.field import field
 >>> lo, hi = real_interval(field(12).sqrt_rational(3))
 >>> lo * lo < 3 < hi * hi and 0 < hi - lo < Fraction(1, 10**15)
 True
@@ -19,7 +19,7 @@ from math import ceil, floor, isqrt
 
 from mpmath import iv
 
-__all__ = ["Box", "zeta_box", "enclose", "enclose_grid", "real_interval", "sqrt_upper", "PRECISIONS"]
+__all__ = ["Box", "zeta_box", "zeta_grid", "enclose", "enclose_grid", "real_interval", "sqrt_upper", "PRECISIONS"]
 
 PRECISIONS = (64, 128, 256, 512, 1024, 2048)
 
@@ -132,6 +132,9 @@ def _zeta_grid(k, M, prec):
         lo, hi = lo * 2 ** prec, hi * 2 ** prec
         out += [lo.numerator // lo.denominator, -((-hi.numerator) // hi.denominator)]
     return tuple(out)
+
+
+zeta_grid = _zeta_grid
 
 
 def enclose(x, prec=128):
