@@ -34,6 +34,7 @@ Every rejection is a one-line CheckFailure naming the claim and the datum.
 """
 
 from fractions import Fraction
+from functools import lru_cache
 
 from ..model.canonical import canonical_json
 from ..model.linalg import half_eigenvector
@@ -104,7 +105,13 @@ def difference_norms(L):
 
 
 def enclosure_constants(L):
-    """{"L", "sigma_L", "K0", "K1"} exactly (section 3); CheckFailure unless sigma_L < 1."""
+    """{"L", "sigma_L", "K0", "K1"} exactly (section 3); CheckFailure unless sigma_L < 1.  They depend on
+    L only, so one computation per L serves every certificate of a run (a fresh dict each call)."""
+    return dict(_constants(L))
+
+
+@lru_cache(maxsize=None)
+def _constants(L):
     sigma = difference_norms(L)
     if not sigma[L] < 1:
         _fail(f"{_CJ}: constants L = {L}: sigma_L = {sigma[L]} is not < 1")
@@ -112,8 +119,8 @@ def enclosure_constants(L):
     for r in range(L):
         s1 += sigma[r]
         s0 += sigma[r] / (1 << r)
-    return {"L": L, "sigma_L": sigma[L], "K1": s1 / 4 / (1 - sigma[L]),
-            "K0": s0 / 8 / (1 - sigma[L] / (1 << L))}
+    return tuple({"L": L, "sigma_L": sigma[L], "K1": s1 / 4 / (1 - sigma[L]),
+                  "K0": s0 / 8 / (1 - sigma[L] / (1 << L))}.items())
 
 
 # ------------------------------------------------------------------ sections 4-5: boxes and the sign
