@@ -13,6 +13,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from .certificate import build_certificate
+from .regularity import DEFAULT_MAX_NETS
 from .check.verify import collect, try_verify
 from .model.scheme import SCHEMES_DIR, Scheme, SchemeError, available_schemes, load_scheme, scheme_from_data
 from .model.scheme import scheme_from_text as _from_text
@@ -65,15 +66,17 @@ def scheme_from_dict(data, origin="<dict>"):
     return scheme_from_data(data, origin)
 
 
-def certify_valence(scheme, N, max_depth=10):
-    """Prove what can be proven at valence N (nothing is written); returns a :class:`Result`."""
+def certify_valence(scheme, N, max_depth=10, max_nets=DEFAULT_MAX_NETS):
+    """Prove what can be proven at valence N (nothing is written); returns a :class:`Result`.
+    ``max_depth`` and ``max_nets`` are the caps of Condition 5.a (the command line's --max-depth and
+    --max-nets)."""
     if isinstance(scheme, (str, Path)):
         scheme = load_scheme(scheme)
-    content, _ = build_certificate(scheme, N, max_depth)
+    content, _ = build_certificate(scheme, N, max_depth, max_nets)
     return _result(scheme.name, N, content["summary"], content)
 
 
-def certify_valences(scheme, valences, out=None, jobs=1, max_depth=10, force=False):
+def certify_valences(scheme, valences, out=None, jobs=1, max_depth=10, force=False, max_nets=DEFAULT_MAX_NETS):
     """Every valence of ``valences`` (an iterable of ints, or a string such as "3..12"); with ``out``,
     certificates are written there exactly as by the command line (existing ones are replayed)."""
     from .cli import parse_valences, run_valences
@@ -81,9 +84,9 @@ def certify_valences(scheme, valences, out=None, jobs=1, max_depth=10, force=Fal
         scheme = load_scheme(scheme)
     Ns = parse_valences(valences) if isinstance(valences, str) else sorted(set(valences))
     if out is None:
-        return [certify_valence(scheme, N, max_depth) for N in Ns
+        return [certify_valence(scheme, N, max_depth, max_nets) for N in Ns
                 if scheme.defines(N) and (N != 4 or 4 in scheme.explicit_valences())]
-    rows, _, errors, _, _ = run_valences([scheme], Ns, out, jobs, max_depth, force)
+    rows, _, errors, _, _ = run_valences([scheme], Ns, out, jobs, max_depth, force, max_nets=max_nets)
     if errors:
         raise SchemeError(errors[0])
     return [_result(name, N, s, None, Path(out) / name / f"N{N:03d}.json", how) for name, N, s, _, how in rows]

@@ -1,9 +1,10 @@
 """The command line.
 
-    certify --scheme NAME --N 3..50 [--out DIR] [--jobs J] [--max-depth D] [--force] [--json] [--executor E]
+    certify --scheme NAME --N 3..50 [--out DIR] [--jobs J] [--max-depth D] [--max-nets M] [--force] [--json]
+            [--executor E]
     certify verify PATH... [-v] [--schemes DIR | --scheme FILE] [--strict] [--jobs J] [--executor E]
     certify diff OLD NEW [--json]
-    certify check --scheme FILE_OR_NAME --N ... --against DIR [--json]
+    certify check --scheme FILE_OR_NAME --N ... --against DIR [--max-depth D] [--max-nets M] [--json]
     certify report DIR [--format md|tex|csv|json|html] [-o FILE]
     certify plot CERTIFICATE_OR_DIR --kind charmap|spectrum|quadtree|trends -o FILE
     certify --version
@@ -26,7 +27,7 @@ from .archive import existing_certificate, remove_stale_temporaries, weight_chan
 from .regularity import DEFAULT_MAX_NETS
 from .certificate import build_certificate, certificate_path, certificate_text, write_atomic_text
 from .check.errors import CheckFailure
-from .check.verify import MAX_DEPTH_OPTION, collect, verify_content, verify_paths
+from .check.verify import MAX_DEPTH_OPTION, MAX_NETS_OPTION, collect, verify_content, verify_paths
 from .executor import (ExecutorError, ExecutorSpec, Lost, check_available, map_unordered, open_executor,
                        parse_executor)
 from .frontier import FrontierError
@@ -75,7 +76,7 @@ def _scheme_of(path):
     return _LOADED.get(path) or load_scheme(path)
 
 
-def _certify(scheme, N, max_depth, existing):
+def _certify(scheme, N, max_depth, max_nets, existing):
     """(how, summary, seconds, claims, text) for one valence: the existing certificate's content if the
     checker replays it (text None), else a new certificate (text = the file to write)."""
     t0 = time.perf_counter()
@@ -85,7 +86,7 @@ def _certify(scheme, N, max_depth, existing):
             return "replayed", summary, time.perf_counter() - t0, existing["claims"], None
         except CheckFailure:
             pass                    # an existing certificate that does not replay is recomputed
-    content, timings = build_certificate(scheme, N, max_depth)
+    content, timings = build_certificate(scheme, N, max_depth, max_nets)
     timings["total"] = time.perf_counter() - t0
     return "computed", content["summary"], timings["total"], content["claims"], certificate_text(content, timings)
 
@@ -95,11 +96,11 @@ def _work(task):
 
     The local executor: the worker reads the existing certificate and writes the new one itself
     (atomically, :func:`certify.certificate.write_atomic_text`)."""
-    kind, path, N, max_depth, out_dir = task
+    kind, path, N, max_depth, max_nets, out_dir = task
     scheme = _scheme_of(path)
     target = certificate_path(out_dir, scheme.name, N)
     existing = existing_certificate(target) if kind == "replay" else None
-    how, summary, seconds, claims, text = _certify(scheme, N, max_depth, existing)
+    how, summary, seconds, claims, text = _certify(scheme, N, max_depth, max_nets, existing)
     if text is not None:
         write_atomic_text(target, text)
     return how, scheme.name, N, summary, seconds, claims
@@ -108,19 +109,19 @@ def _work(task):
 def _ship_valence(task):
     """The Dask payload of a task, made in the client: the scheme definition and, for a replay, the
     existing certificate's content (workers need no access to the scheme file or to --out)."""
-    kind, path, N, max_depth, out_dir = task
+    kind, path, N, max_depth, max_nets, out_dir = task
     scheme = _scheme_of(path)
     existing = existing_certificate(certificate_path(out_dir, scheme.name, N)) if kind == "replay" else None
-    return path, scheme.data, N, max_depth, existing
+    return path, scheme.data, N, max_depth, max_nets, existing
 
 
 def _work_remote(payload):
     """:func:`_work` on a Dask worker: the same computation (:func:`_certify`), but the certificate's text
     is returned and the client writes it (atomically, like the local executor), so a worker that dies
     mid-task leaves no file at all."""
-    path, data, N, max_depth, existing = payload
+    path, data, N, max_depth, max_nets, existing = payload
     scheme = scheme_from_data(data, path)
-    how, summary, seconds, claims, text = _certify(scheme, N, max_depth, existing)
+    how, summary, seconds, claims, text = _certify(scheme, N, max_depth, max_nets, existing)
     return how, scheme.name, N, summary, seconds, claims, text
 
 
@@ -204,7 +205,8 @@ def _json_rows(rows, errors):
 
 
 def _plan(schemes, valences, args, notes, errors):
-    """The tasks of a run: ('compute' | 'replay', path, N, max_depth, out) per defined valence.
+    """The tasks of a run: ('compute' | 'replay', path, N, max_depth, max_nets, out) per defined valence.
+    An existing certificate is replayed only if it was made by this version with the same options.
 
     Raises UsageError if an existing certificate of the same scheme name was made from another
     definition (unless --force)."""
@@ -229,9 +231,9 @@ def _plan(schemes, valences, args, notes, errors):
                 if existing.get("scheme", {}).get("sha256") != scheme.sha256():
                     raise UsageError(_overwrite_message(path, existing, scheme, N))
                 if (existing.get("tool", {}).get("version") == __version__ and existing.get("N") == N
-                        and existing.get("options") == {"max_depth": args.max_depth, "max_nets": DEFAULT_MAX_NETS}):
+                        and existing.get("options") == {"max_depth": args.max_depth, "max_nets": args.max_nets}):
                     kind = "replay"
-            tasks.append((degree * N, (kind, scheme.path, N, args.max_depth, args.out)))
+            tasks.append((degree * N, (kind, scheme.path, N, args.max_depth, args.max_nets, args.out)))
     return [task for _, task in sorted(tasks, key=lambda t: -t[0])]   # costly valences first: balanced jobs
 
 
@@ -258,7 +260,7 @@ def _prepare_folders(schemes, out, need_write):
 
 
 def run_valences(schemes, valences, out, jobs=1, max_depth=10, force=False, progress_stream=None,
-                 executor="local"):
+                 executor="local", max_nets=DEFAULT_MAX_NETS):
     """Certify (or replay) every valence of every scheme into ``out``; returns (rows, notes, errors,
     computed, wall seconds).  rows: (scheme, N, summary, claims, "computed" | "replayed").
 
@@ -268,7 +270,7 @@ def run_valences(schemes, valences, out, jobs=1, max_depth=10, force=False, prog
     (:func:`_work_remote`) and the client writes each returned certificate atomically.  A valence whose
     Dask workers died is an error ("no certificate written"), the others are kept."""
     spec = executor if isinstance(executor, ExecutorSpec) else parse_executor(executor, jobs)
-    args = argparse.Namespace(out=out, jobs=jobs, max_depth=max_depth, force=force)
+    args = argparse.Namespace(out=out, jobs=jobs, max_depth=max_depth, max_nets=max_nets, force=force)
     _LOADED.update((scheme.path, scheme) for scheme in schemes)
     notes, errors = [], []
     tasks = _plan(schemes, valences, args, notes, errors)
@@ -283,7 +285,7 @@ def run_valences(schemes, valences, out, jobs=1, max_depth=10, force=False, prog
         for i, outcome in map_unordered(fn, tasks, spec, client, ship=_ship_valence,
                                         key=lambda t: f"{Path(t[1]).stem}-N{t[2]}"):
             if isinstance(outcome, Lost):
-                _, path, N, _, _ = tasks[i]
+                _, path, N, *_ = tasks[i]
                 errors.append(f"{_scheme_of(path).name} N={N}: {outcome.reason}; no certificate written")
                 continue
             how, name, N, summary, seconds, claims, *text = outcome
@@ -304,7 +306,7 @@ def run(args):
     names = available_schemes() if args.scheme == "all" else [args.scheme]
     schemes = [load_scheme(n) for n in names]
     rows, notes, errors, computed, wall = run_valences(
-        schemes, valences, args.out, args.jobs, args.max_depth, args.force, sys.stderr, spec)
+        schemes, valences, args.out, args.jobs, args.max_depth, args.force, sys.stderr, spec, args.max_nets)
     for note in notes:
         print(f"note: {note}", file=sys.stderr)
     for error in errors:
@@ -331,7 +333,7 @@ def run_check(args):
     with tempfile.TemporaryDirectory(prefix="certify-check-") as tmp:
         new, old = Path(tmp) / "new", Path(tmp) / "old" / scheme.name
         rows, notes, errors, computed, wall = run_valences([scheme], valences, new, args.jobs, args.max_depth,
-                                                           True, sys.stderr, spec)
+                                                           True, sys.stderr, spec, args.max_nets)
         for error in errors:
             print(f"certify: error: {error} (valence skipped)", file=sys.stderr)
         old.mkdir(parents=True)
@@ -457,6 +459,8 @@ def _verify_dask(args, spec):
 EXECUTOR_HELP = ("where the tasks run: local (default: --jobs processes), dask (a local Dask cluster of --jobs "
                  "workers on 127.0.0.1) or dask://HOST:PORT (an existing Dask scheduler); Dask needs "
                  "pip install 'certify[dask]'")
+MAX_NETS_HELP = (f"Condition 5.a's budget of nets per subdivision level, all 24 checks together (default "
+                 f"{DEFAULT_MAX_NETS}, about 40 MB; memory grows with it); a run that needs more is inconclusive")
 
 
 def _parser():
@@ -470,6 +474,7 @@ def _parser():
     p.add_argument("--out", default="certificates", help="output folder (default: certificates)")
     p.add_argument("--jobs", type=int, default=1, help="valences computed in parallel (default 1)")
     p.add_argument("--max-depth", type=int, default=10, help="subdivision depth cap for Condition 5.a")
+    p.add_argument("--max-nets", type=int, default=DEFAULT_MAX_NETS, help=MAX_NETS_HELP)
     p.add_argument("--executor", default="local", help=EXECUTOR_HELP)
     p.add_argument("--force", action="store_true",
                    help="recompute even if a matching certificate exists (and overwrite one of another definition)")
@@ -486,6 +491,7 @@ def _check_parser():
     p.add_argument("--against", required=True, help="folder of certificates to compare with (e.g. certificates/)")
     p.add_argument("--jobs", type=int, default=1)
     p.add_argument("--max-depth", type=int, default=10)
+    p.add_argument("--max-nets", type=int, default=DEFAULT_MAX_NETS, help=MAX_NETS_HELP)
     p.add_argument("--executor", default="local", help=EXECUTOR_HELP)
     p.add_argument("--json", action="store_true", help="the diff as JSON")
     return p
@@ -504,6 +510,16 @@ def _verify_parser():
     p.add_argument("--jobs", type=int, default=1, help="certificates checked in parallel (default 1)")
     p.add_argument("--executor", default="local", help=EXECUTOR_HELP)
     return p
+
+
+def _check_options(args):
+    """One-line errors for --jobs, --max-depth and --max-nets out of their documented ranges."""
+    if args.jobs < 1:
+        raise UsageError("--jobs must be >= 1")
+    if not 0 <= args.max_depth <= MAX_DEPTH_OPTION:
+        raise UsageError(f"--max-depth must be in 0..{MAX_DEPTH_OPTION}")
+    if not 1 <= args.max_nets <= MAX_NETS_OPTION:
+        raise UsageError(f"--max-nets must be in 1..{MAX_NETS_OPTION} (default {DEFAULT_MAX_NETS})")
 
 
 def _terminate(signum, frame):
@@ -528,13 +544,11 @@ def _dispatch(argv):
         return frontier_main(argv[1:])
     if argv and argv[0] == "check":
         args = _check_parser().parse_args(argv[1:])
-        if args.jobs < 1 or args.max_depth < 0:
-            raise UsageError("--jobs must be >= 1 and --max-depth >= 0")
+        _check_options(args)
         signal.signal(signal.SIGTERM, _terminate)
         return run_check(args)
     args = _parser().parse_args(argv)
-    if args.jobs < 1 or not 0 <= args.max_depth <= MAX_DEPTH_OPTION:
-        raise UsageError(f"--jobs must be >= 1 and 0 <= --max-depth <= {MAX_DEPTH_OPTION}")
+    _check_options(args)
     signal.signal(signal.SIGTERM, _terminate)  # unwind, so temporary files are removed
     return run(args)
 

@@ -263,3 +263,36 @@ def test_check_against_names_the_weight_and_the_first_reason(tmp_path):
     assert r.returncode == 1 and doc["regressed"] is True
     assert [w["label"] for w in doc["valences"][0]["weights"]] == ["gamma_6 (j=3)"]
     assert (archive / "deng-ma" / "N005.json").read_bytes() == before
+
+
+def test_max_nets_caps_condition_5a_and_is_an_inconclusive_result(tmp_path, capsys):
+    """--max-nets (issues 9, 10): a budget of 100 nets per level is too small for Condition 5.a at N = 50,
+    which becomes inconclusive (not false) with the cap named and the hint to raise it; regularity is
+    then proven by the other route (the interval Jacobian).  The option is recorded, the checker replays
+    the certificate, and a run with another budget recomputes instead of replaying."""
+    out = tmp_path / "c"
+    assert main(["--scheme", "novara-romani", "--N", "50", "--out", str(out), "--max-nets", "100", "--json"]) == 0
+    row = json.loads(capsys.readouterr().out)["valences"][0]
+    assert row["certified"] and row["regularity"]["route"] == "jacobian"
+    cert = json.loads((out / "novara-romani" / "N050.json").read_text())["certificate"]
+    assert cert["options"] == {"max_depth": 10, "max_nets": 100}
+    claim = next(c for c in cert["claims"] if c["name"] == "condition_5a")
+    assert claim["result"] == "inconclusive" and "max_nets 100" in claim["reason"] and "--max-nets" in claim["reason"]
+    assert main(["verify", str(out)]) == 0 and "OK" in capsys.readouterr().out
+    assert main(["--scheme", "novara-romani", "--N", "50", "--out", str(out), "--max-nets", "100"]) == 0
+    assert "0 computed" in capsys.readouterr().out                                     # same options: replayed
+    assert main(["--scheme", "novara-romani", "--N", "50", "--out", str(out)]) == 0    # default budget: recomputed
+    assert "1 computed" in capsys.readouterr().out
+    cert = json.loads((out / "novara-romani" / "N050.json").read_text())["certificate"]
+    assert cert["options"]["max_nets"] == 65536
+    assert next(c for c in cert["claims"] if c["name"] == "condition_5a")["result"] is True
+
+
+@pytest.mark.parametrize("option", [["--max-nets", "0"], ["--max-nets", str((1 << 30) + 1)], ["--max-depth", "41"],
+                                    ["--jobs", "0"]])
+def test_option_out_of_range_is_a_one_line_error(tmp_path, option):
+    r = run_cli("--scheme", "novara-romani", "--N", "5", "--out", str(tmp_path / "c"), *option)
+    assert r.returncode == 2 and "Traceback" not in r.stderr and not (tmp_path / "c").exists()
+    assert r.stderr.strip().splitlines()[-1].startswith("certify: error: " + option[0])
+    r = run_cli("check", "--scheme", "novara-romani", "--N", "5", "--against", str(tmp_path), *option)
+    assert r.returncode == 2 and "Traceback" not in r.stderr
