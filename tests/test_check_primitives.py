@@ -437,8 +437,9 @@ def test_claim_names():
 
 
 def test_regularity_hypotheses_and_verdict():
-    hyp5 = ["1.a", "2.a", "3.a", "geometric_multiplicity_half", "eigenvector", "condition_5a", "symmetry"]
-    jac = ["geometric_multiplicity_half", "eigenvector", "jacobian"]
+    hyp5 = ["1.a", "2.a", "3.a", "real_weights", "geometric_multiplicity_half", "eigenvector", "condition_5a",
+            "symmetry"]
+    jac = ["real_weights", "geometric_multiplicity_half", "eigenvector", "jacobian"]
     assert D.regularity_hypotheses(5) == hyp5 and D.jacobian_hypotheses(5) == jac
     assert D.regularity_hypotheses(3) == ["1.b", "2.b", "3.b"] + hyp5[3:]
     every = hyp5 + ["jacobian"]
@@ -465,6 +466,8 @@ def test_regularity_hypotheses_and_verdict():
     assert reason.startswith("Condition 5.a route: Condition 1.a of Table 3 does not hold; direct route: ")
     assert D.regularity_verdict(dict(good, jacobian=False), 3)[0] == "not proven"    # needs 1.b-3.b at N = 3
     assert D.regularity_verdict(dict(good, symmetry=False), 5)[1]["route"] == "jacobian"   # asymmetric rules
+    result, values, reason = D.regularity_verdict(dict(good, real_weights=False), 5)    # complex weights: neither
+    assert result == "not proven" and values["route"] == "none" and reason.count("not proven real") == 2
 
 
 def test_regularity_skipped():

@@ -82,19 +82,24 @@ def regularity_hypotheses(N):
     proven directly in ``bounded_curvature_spectrum``), the subdominant eigenvalue exactly 1/2 with
     geometric multiplicity 1 in blocks 1 and N-1 (``geometric_multiplicity_half``: the characteristic
     mesh is the eigenvector of 1/2), that eigenvector, Condition 5.a on all 24 checks, and exact
-    reflection symmetry (the u-direction test proves regularity only for symmetric rules)."""
-    return condition_names(N)[:3] + ["geometric_multiplicity_half", "eigenvector", "condition_5a", "symmetry"]
+    reflection symmetry (the u-direction test proves regularity only for symmetric rules).  Both routes
+    also need real weights (``real_weights``): the characteristic map is the real and imaginary part of
+    the eigenvector of block 1, a pair of eigenvectors of the subdivision matrix only when that matrix
+    is real (Reif 1995; Peters-Reif 2008, Def. 5.4)."""
+    return condition_names(N)[:3] + ["real_weights", "geometric_multiplicity_half", "eigenvector", "condition_5a",
+                                     "symmetry"]
 
 
 def jacobian_hypotheses(N):
     """The claims of the direct route (docs/derivative-enclosure.md): lambda = 1/2 with geometric
     multiplicity 1, its eigenvector, and ``jacobian``: det(f_u, f_v) > 0 on every patch of the ring,
     proven from interval enclosures of the derivatives of the 4-point limit, with winding number 1.
-    No reflection symmetry and no Table 3 condition is needed."""
-    return ["geometric_multiplicity_half", "eigenvector", "jacobian"]
+    No reflection symmetry and no Table 3 condition is needed; real weights are (as for the other route)."""
+    return ["real_weights", "geometric_multiplicity_half", "eigenvector", "jacobian"]
 
 
-_WHY = {"geometric_multiplicity_half": "the subdominant eigenvalue is not exactly 1/2 with geometric multiplicity 1 "
+_WHY = {"real_weights": "the weights are not proven real (the characteristic map needs a real subdivision matrix)",
+        "geometric_multiplicity_half": "the subdominant eigenvalue is not exactly 1/2 with geometric multiplicity 1 "
                                        "(the characteristic mesh is computed for 1/2 only)",
         "eigenvector": "no characteristic mesh (the eigenvector of 1/2 is not proven)",
         "condition_5a": "Condition 5.a is not verified",
