@@ -35,7 +35,7 @@ from .check.replay_threshold import COMPONENTS, CONDITIONS, SCHEMA
 from .model.field import field
 
 __all__ = ["SIGMA_LOWER", "SIGMA_UPPER", "PAPER_SIGMA", "build_threshold_certificate", "conditions_cC",
-           "admissible", "admissible_C_intervals", "quartic_roots_approx"]
+           "admissible", "admissible_C_intervals", "approx_quartic_roots"]
 
 SIGMA_LOWER = Fraction(9, 320)
 SIGMA_UPPER = Fraction(19, 48)
@@ -77,6 +77,7 @@ def conditions_cC(c=None, C=None):
     polynomials in (c, C), or evaluated at given c, C (numbers of any ring, e.g. a cyclotomic field)."""
     if c is None:
         c, C = _CTX.gens()
+    c, C = (fmpq(x.numerator, x.denominator) if isinstance(x, (int, Fraction)) else x for x in (c, C))
     one = c ** 0
     a = _moebius(_quartic_z(c, C), one)
     d3 = a[1] * a[2] * a[3] - a[0] * a[3] ** 2 - a[1] ** 2 * a[4]
@@ -272,8 +273,8 @@ _MEANING = {"a0": "q(-1) > 0 (boundary: a root lambda = -1/4)",
 def build_threshold_certificate():
     """The content of the threshold certificate (schema certify-threshold/1): a pure function."""
     cC = conditions_cC()
-    conds = {n: (_along_sigma(cC[n], n), None) for n in CONDITIONS}
-    conds = {n: (P, _critical(P)) for n, (P, _) in conds.items()}
+    along = {n: _along_sigma(cC[n], n) for n in CONDITIONS}
+    conds = {n: (P, _critical(P)) for n, P in along.items()}
     points, cells, rules = _decomposition(conds)
     lo_k, hi_k = _membership(points, cells, rules)
     assert points[lo_k].get("value") == SIGMA_LOWER and points[hi_k].get("value") == SIGMA_UPPER
@@ -372,7 +373,7 @@ def admissible_C_intervals(N):
     return out
 
 
-def quartic_roots_approx(c, C):
+def approx_quartic_roots(c, C):
     """approx_: the four eigenvalues lambda_3..lambda_6 of (4.5) at float (c, C) (numpy; drawing only)."""
     import numpy as np
     g = -3 / 2 ** 10 * (3 * c - 11)

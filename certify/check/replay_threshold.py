@@ -151,13 +151,25 @@ def _int_rem(p, d):
     return p
 
 
-def _sturm(p):
-    """Sturm chain p, p', -rem(p, p'), ... with each entry scaled by a positive constant to an
-    integer polynomial of content 1 (scaling by positive numbers leaves every sign count unchanged)."""
+def _chain(p):
+    """p, p', -rem(p, p'), ... with each entry scaled by a positive constant to an integer
+    polynomial of content 1 (positive scalings leave every sign count unchanged); the last entry
+    is gcd(p, p') up to a constant."""
     chain = [_primitive(p), _primitive(_deriv(p))]
     while chain[-1]:
         chain.append(_primitive([F(-x) for x in _int_rem(chain[-2], chain[-1])]))
     return chain[:-1]
+
+
+def _sturm(p):
+    """The Sturm chain of the square-free part p / gcd(p, p') (same distinct roots as p; its chain
+    ends in a constant, so the count of Sturm's theorem holds on (a, b] for any a < b)."""
+    chain = _chain(p)
+    if len(chain[-1]) > 1:
+        quo, rem = _divmod(p, tuple(F(x) for x in chain[-1]))
+        expect(not rem, "internal: gcd does not divide")
+        chain = _chain(quo)
+    return chain
 
 
 def _sign_at(p, x):
@@ -509,8 +521,11 @@ def _check_cells(content, conds, points):
         row = {}
         for name in CONDITIONS:
             rec = decode.mapping(cell["truth"][name], f"{what} truth {name}", ("roots", "sign_at_1", "holds"))
+            recorded = (decode.integer(rec["roots"], f"{what} truth {name} roots", -1, MAX_DEGREE),
+                        decode.integer(rec["sign_at_1"], f"{what} truth {name} sign_at_1", -1, 1),
+                        decode.boolean(rec["holds"], f"{what} truth {name} holds"))
             got = _cell_truth(conds[name][0], s)
-            expect((rec["roots"], rec["sign_at_1"], rec["holds"]) == got,
+            expect(recorded == got,
                    f"{what} (sigma = {s}): condition {name} recorded {rec['roots']}, {rec['sign_at_1']}, "
                    f"{rec['holds']}; replayed {got[0]} roots in (-1, 1], sign {got[1]} at c = 1, holds {got[2]}")
             row[name] = got[2], got[1]
@@ -604,6 +619,8 @@ def verify_threshold_content(content):
     decode.mapping(content, "content", ("schema", "tool", "conditions", "points", "cells", "point_rules",
                                         "claim", "c_minus_one"))
     expect(content["schema"] == SCHEMA, f"unknown schema {str(content['schema'])[:60]!r} (expected {SCHEMA})")
+    tool = decode.mapping(content["tool"], "tool", ("name", "version"))
+    expect(tool["name"] == "certify", f"tool {str(tool['name'])[:40]!r} is not certify")
     conds = _check_conditions(content)
     points = _check_points(content, conds)
     cells = _check_cells(content, conds, points)
