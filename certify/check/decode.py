@@ -85,6 +85,7 @@ MAX_FIELD = MAX_CONDUCTOR      # the M of Q(zeta_M): no larger field is ever bui
 MAX_LIST = 1 << 20           # entries of one recorded list
 _RATIONAL = re.compile(r"-?[0-9]+(/[0-9]+)?")
 _DECIMAL = re.compile(r"-?[0-9]+\.[0-9]+")
+_SHORT = 4000                # digits that int(str) reads at once (Python's limit is 4300)
 
 
 def _bad(what, message):
@@ -116,9 +117,13 @@ def rational(text, what):
     if not _RATIONAL.fullmatch(text):
         _bad(what, f"{text[:40]!r} is not a rational 'p' or 'p/q'")
     num, _, den = text.partition("/")
-    if den and _digits(den) == 0:
+    n = int(num) if len(num) <= _SHORT else _digits(num)
+    if not den:
+        return Fraction(n)
+    d = int(den) if len(den) <= _SHORT else _digits(den)
+    if d == 0:
         _bad(what, f"{text[:40]!r} has a zero denominator")
-    return Fraction(_digits(num), _digits(den)) if den else Fraction(_digits(num))
+    return Fraction(n, d)
 
 
 def decimal(text, what, nonnegative=False):

@@ -15,7 +15,7 @@ True
 from contextlib import contextmanager
 from fractions import Fraction
 from functools import lru_cache
-from math import ceil, floor, isqrt
+from math import isqrt
 
 from mpmath import iv
 
@@ -137,12 +137,10 @@ def _zeta_grid(k, M, prec):
 zeta_grid = _zeta_grid
 
 
-def enclose(x, prec=128):
-    """A Box containing the exact complex value of a cyclotomic number x.
-
-    x = sum_k n_k zeta_M^k / D with integers n_k, D; each zeta_M^k is enclosed on the grid
-    2^-prec (outward), and the sum is formed exactly in integers.
-    """
+def _enclose_ints(x, prec):
+    """Integers (re_lo, re_hi, im_lo, im_hi, D) with x in [re_lo, re_hi] 2^-prec / D + i [im_lo, im_hi] 2^-prec / D:
+    x = sum_k n_k zeta_M^k / D with integers n_k, D > 0, each zeta_M^k enclosed on the grid 2^-prec
+    (outward, :func:`zeta_grid`), the sum formed exactly in integers."""
     nums, D = x.integer_coefficients()
     M = x.field.M
     re_lo = re_hi = im_lo = im_hi = 0
@@ -154,15 +152,23 @@ def enclose(x, prec=128):
             re_lo, re_hi, im_lo, im_hi = re_lo + n * a, re_hi + n * b, im_lo + n * c, im_hi + n * d
         else:
             re_lo, re_hi, im_lo, im_hi = re_lo + n * b, re_hi + n * a, im_lo + n * d, im_hi + n * c
+    return re_lo, re_hi, im_lo, im_hi, D
+
+
+def enclose(x, prec=128):
+    """A Box containing the exact complex value of a cyclotomic number x (:func:`_enclose_ints`)."""
+    re_lo, re_hi, im_lo, im_hi, D = _enclose_ints(x, prec)
     scale = D << prec
     return Box((Fraction(re_lo, scale), Fraction(re_hi, scale)), (Fraction(im_lo, scale), Fraction(im_hi, scale)))
 
 
 def enclose_grid(x, P):
     """Integers (re_lo, re_hi, im_lo, im_hi) with x in [re_lo, re_hi] 2^-P + i [im_lo, im_hi] 2^-P:
-    :func:`enclose` at P + 8 bits, rounded outward to the grid 2^-P."""
-    box, s = enclose(x, P + 8), 1 << P
-    return floor(box.re[0] * s), ceil(box.re[1] * s), floor(box.im[0] * s), ceil(box.im[1] * s)
+    :func:`enclose` at P + 8 bits, rounded outward to the grid 2^-P (floor and ceiling of n / (D 2^8),
+    in integers)."""
+    re_lo, re_hi, im_lo, im_hi, D = _enclose_ints(x, P + 8)
+    s = D << 8
+    return re_lo // s, -(-re_hi // s), im_lo // s, -(-im_hi // s)
 
 
 def real_interval(x):

@@ -45,10 +45,17 @@ def _words(length, bits):
     return max(length, 1) * (1 + bits // _WORD_BITS)
 
 
+_CACHE_COEFFS = 1 << 21   # coefficients a field keeps in its caches of roots of unity and cosines
+
+
 def _as_fmpq(q):
-    if isinstance(q, fmpq):
+    t = type(q)
+    if t is fmpq:
         return q
-    q = Fraction(q)
+    if t is int:
+        return fmpq(q)
+    if t is not Fraction:
+        q = Fraction(q)
     return fmpq(q.numerator, q.denominator)
 
 
@@ -65,6 +72,7 @@ class CyclotomicField:
         self._log2_modulus_norm = (sum(int(c) ** 2 for c in self.modulus.numer().coeffs()).bit_length() + 1) // 2
         self.zero = CyclotomicNumber(self, fmpq_poly([]))
         self.one = CyclotomicNumber(self, fmpq_poly([1]))
+        self._cache, self._cached = {}, 0      # zeta^k and cos values formed before (values never change)
 
     def __repr__(self):
         return f"CyclotomicField({self.M})"
@@ -85,9 +93,19 @@ class CyclotomicField:
         return CyclotomicNumber(self, fmpq_poly([_as_fmpq(c) for c in coefficients]) % self.modulus)
 
     def zeta(self, k):
-        """zeta_M^k for any integer k (exact)."""
+        """zeta_M^k for any integer k (exact); kept once formed (:meth:`_keep`)."""
         k %= self.M
-        return CyclotomicNumber(self, fmpq_poly([1]).left_shift(k) % self.modulus)
+        x = self._cache.get(k)
+        if x is None:
+            x = self._keep(k, CyclotomicNumber(self, fmpq_poly([1]).left_shift(k) % self.modulus))
+        return x
+
+    def _keep(self, key, x):
+        """x, stored under key while the caches hold fewer than _CACHE_COEFFS coefficients."""
+        if self._cached < _CACHE_COEFFS:
+            self._cache[key] = x
+            self._cached += max(x.poly.length(), 1)
+        return x
 
     def root_of_unity(self, turns):
         """exp(2 pi i * turns) for a rational number of turns whose denominator divides M."""
@@ -99,7 +117,10 @@ class CyclotomicField:
     def cos_turns(self, turns):
         """cos(2 pi * turns) exactly, as (z + 1/z) / 2 with z = exp(2 pi i turns)."""
         t = Fraction(turns)
-        return (self.root_of_unity(t) + self.root_of_unity(-t)) * self(Fraction(1, 2))
+        x = self._cache.get(("cos", t))
+        if x is None:
+            x = self._keep(("cos", t), (self.root_of_unity(t) + self.root_of_unity(-t)) * self(Fraction(1, 2)))
+        return x
 
     def sin_turns(self, turns):
         """sin(2 pi * turns) exactly, as (z - 1/z) / (2i) = (i/z - i z) / 2 with z = exp(2 pi i turns),
