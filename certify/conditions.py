@@ -18,6 +18,7 @@ variants 1.b-4.b (Section 5.4).  Quantities (eq. (3.2)):
 from dataclasses import dataclass, field as dc_field
 from fractions import Fraction
 
+from .model.blocks import fourier_sums
 from .model.scheme import subscript
 
 __all__ = ["Claim", "fourier_sum", "table3", "sigma", "symmetry_claim", "reality_claim",
@@ -45,7 +46,9 @@ def condition_name(number, N):
 
 
 def fourier_sum(weights, family, nu):
-    """A_nu, B_nu or C_nu of (3.2): sum_j w_j omega^((j-1) nu), exactly."""
+    """A_nu, B_nu or C_nu of (3.2): sum_j w_j omega^((j-1) nu), exactly, as a sum of field products
+    (the definition; :func:`certify.model.blocks.fourier_sums` computes the same elements faster, and
+    tests/test_blocks.py compares the two)."""
     N, F = weights.N, weights.field
     step = F.M // N
     total = F.zero
@@ -80,9 +83,9 @@ def _equal_claim(name, checks, pairs):
 def table3(weights):
     """Conditions 1-4 of Table 3 at valence weights.N, as a list of Claims."""
     N = weights.N
-    A = [fourier_sum(weights, "alpha", nu) for nu in range(N)]
-    B0 = fourier_sum(weights, "beta", 0)
-    C = [fourier_sum(weights, "gamma", nu) for nu in range(N)]
+    A = fourier_sums(weights, "alpha")           # the same elements as fourier_sum, one reduction per nu
+    B0 = fourier_sums(weights, "beta", [0])[0]
+    C = fourier_sums(weights, "gamma")
     half, five8 = Fraction(1, 2), Fraction(5, 8)
     claims = [
         _equal_claim(condition_name(1, N), f"Condition {condition_name(1, N)} (convergence; sums (2.7))",

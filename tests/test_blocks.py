@@ -6,7 +6,7 @@ from fractions import Fraction
 import numpy as np
 import pytest
 
-from certify.model.blocks import fourier_block, fourier_blocks, full_matrix
+from certify.model.blocks import fourier_block, fourier_blocks, fourier_sums, full_matrix
 from certify.conditions import fourier_sum
 from certify.model.scheme import load_scheme
 from certify.model.topology import INDEX, POINTS
@@ -161,3 +161,13 @@ def test_full_spectrum_is_union_of_blocks(name, N):
         k = min(range(len(remaining)), key=lambda t: abs(remaining[t] - z))
         assert abs(remaining[k] - z) < 1e-5
         remaining.pop(k)
+
+
+@pytest.mark.parametrize("name,N", [("novara-romani", 6), ("deng-ma", 7), ("li-ma-bao", 5), ("li-ma-bao", 12)])
+def test_fourier_sums_equal_the_definition(name, N):
+    """blocks.fourier_sums (one reduction mod Phi_M per nu, used by Table 3 and the spectrum) gives the
+    elements of (3.2) as sums of field products (conditions.fourier_sum), for every family and nu."""
+    w = load_scheme(name).weights(N)
+    for family in ("alpha", "beta", "gamma"):
+        assert fourier_sums(w, family) == [fourier_sum(w, family, nu) for nu in range(N)]
+        assert fourier_sums(w, family, [N - 1, 0]) == [fourier_sum(w, family, N - 1), fourier_sum(w, family, 0)]
