@@ -264,6 +264,31 @@ def _c_minus_one():
                        "transform b0 w^3 + ... + b3 has b_i > 0 and b1 b2 > b0 b3: the other roots have |lambda| < 1/4"}
 
 
+def _region():
+    """The ends of the admissible C-interval as functions of c (see docs/condition4.md section 3)."""
+    from .check.replay_threshold import REGION_SIGNS
+    cC = conditions_cC()
+    c, y = _CTX.gens()
+    ends = {}
+    for end, cond in (("U4", "a4"), ("L0", "a0"), ("L1", "a1")):
+        P = cC[cond]
+        alpha, beta = P.subs({"y": 0}), (P - P.subs({"y": 0})) / y
+        ends[end] = -alpha / beta
+    switch = _univariate(cC["a1"].compose(c, ends["L0"]), 0)
+    switch = _monic(switch)
+    (lo, hi, _), = [r for r in _real_roots(switch) if -1 < r[0] and r[1] < 1]
+    den = 2 ** 16                      # an Arb ball rounded out to 2^-16 (the other root is near 27.9)
+    interval = [Fraction(math.floor(lo * den), den), Fraction(math.ceil(hi * den), den)]
+    signs = []
+    for (end, cond), (left, right) in sorted(REGION_SIGNS.items()):
+        g = _univariate(cC[cond].compose(c, ends[end]), 0)
+        signs.append({"end": end, "condition": cond, "poly": _poly_json(g), "left": left, "right": right})
+    return {"ends": {k: _poly_json(_univariate(v, 0)) for k, v in ends.items()},
+            "switch": {"poly": _poly_json(switch), "interval": [_q(x) for x in interval],
+                       "meaning": "c_x: a0 = a1 = 0 at C = L0(c), a double root lambda = -1/4"},
+            "signs": signs}
+
+
 _MEANING = {"a0": "q(-1) > 0 (boundary: a root lambda = -1/4)",
             "a1": "coefficient of w^3 > 0", "a2": "coefficient of w^2 > 0", "a3": "coefficient of w > 0",
             "a4": "q(1) > 0 (boundary: a root lambda = +1/4); along the line divided by 1 + c",
@@ -301,6 +326,7 @@ def build_threshold_certificate():
                   "lower_point": lo_k, "upper_point": hi_k, "sigma_lower": _q(SIGMA_LOWER),
                   "sigma_upper": _q(SIGMA_UPPER), "paper_sigma": _q(PAPER_SIGMA)},
         "c_minus_one": _c_minus_one(),
+        "region": _region(),
     }
 
 

@@ -359,3 +359,57 @@ def test_resultants_and_critical_polynomials_match_flint():
 def test_checker_recomputes_the_producer_polynomials(content):
     for entry, (name, P) in zip(content["conditions"], R.hurwitz_cC().items()):
         assert R._bipoly(entry["poly_cC"], name) == P
+
+
+# --- the region in (c, C) ------------------------------------------------------------------------
+
+C_X = (225 - 9 * 601 ** 0.5) / 16          # a0 = a1 = 0 at C = L0(c): a double root lambda = -1/4
+
+
+def test_region_switch_point(content):
+    sw = content["region"]["switch"]
+    assert [Fraction(x) for x in sw["poly"]] == [Fraction(243, 32), Fraction(-900, 32), Fraction(1)]
+    lo, hi = (Fraction(x) for x in sw["interval"])
+    assert lo < C_X < hi and hi - lo <= Fraction(1, 2 ** 15)
+    L0 = -(C_X ** 2 - 45 * C_X + 429) / 960
+    roots = approx_quartic_roots(C_X, L0)
+    assert np.sort(np.abs(roots + 0.25))[:2] == pytest.approx([0, 0], abs=1e-6)   # double root -1/4
+
+
+def test_region_pieces_per_valence_agree_with_switch():
+    for N in (5, 7, 12, 20):
+        for e in admissible_C_intervals(N):
+            c = float(e["c"].to_acb(64).real.mid())
+            assert e["lower"][0] == ("a0" if c > C_X else "D3")
+
+
+def test_region_float_boundary():
+    """Just inside the claimed ends all roots are < 1/4 in modulus, just outside one is not."""
+    for c in np.linspace(-1, 1, 41):
+        U4 = (349 - 27 * c - c * c) / 960
+        if c > C_X + 1e-3:
+            lower = -(c * c - 45 * c + 429) / 960
+        else:
+            D3 = R.hurwitz_cC()["D3"]
+            coeffs = [sum(float(v) * c ** i for (i, j), v in D3.items() if j == k) for k in range(3)]
+            lower = min(np.roots(coeffs[::-1]).real)
+        for C, inside in ((U4 - 1e-7, True), (U4 + 1e-7, False), (lower + 1e-7, True), (lower - 1e-7, False)):
+            assert (np.abs(approx_quartic_roots(c, C)).max() < 0.25) == inside, (c, C)
+
+
+def test_forged_region(content):
+    def sign(f):
+        f["region"]["signs"][0]["left"] = -f["region"]["signs"][0]["left"]
+    _rejects(_forge(content, sign), "does not have the signs")
+
+    def switch(f):
+        f["region"]["switch"]["interval"] = ["1/2", "3/4"]
+    _rejects(_forge(content, switch), "switch")
+
+    def end(f):
+        f["region"]["ends"]["U4"][0] = "1/3"
+    _rejects(_forge(content, end), "end U4")
+
+    def dropped(f):
+        f["region"]["signs"].pop()
+    _rejects(_forge(content, dropped), "entries")

@@ -613,11 +613,88 @@ def _check_c_minus_one(content):
     return "at c = -1 (C = 25/64) lambda = 1/4 is a simple root and the other three have modulus < 1/4"
 
 
+# --- the region in (c, C): which boundary piece ends the admissible C-interval --------------------
+
+#: (end, condition) -> (sign on [-1, c_x), sign on (c_x, 1]) of condition(c, end(c)); the argument
+#: of docs/condition4.md section 3 needs exactly these.  Each condition is > 0 on one side of a
+#: root in C (a0, a1: below; a3, a4: above; D3: between its two roots), a2 > 0 always.
+REGION_SIGNS = {("U4", n): (1, 1) for n in ("a0", "a1", "a2", "a3", "D3")}
+REGION_SIGNS.update({("L0", "a2"): (1, 1), ("L0", "a3"): (1, 1), ("L0", "a4"): (1, 1),
+                     ("L0", "a1"): (-1, 1), ("L0", "D3"): (-1, 1),
+                     ("L1", "a2"): (1, 1), ("L1", "a3"): (1, 1), ("L1", "a4"): (1, 1),
+                     ("L1", "a0"): (1, -1), ("L1", "D3"): (-1, 1)})
+_END_OF = {"U4": "a4", "L0": "a0", "L1": "a1"}
+
+
+def _linear_root(P, what):
+    """The root C(c) of a condition linear in C with a constant C-coefficient, as a polynomial in c."""
+    cols = _columns(P, "y")
+    expect(len(cols) == 2 and len(cols[1]) == 1, f"{what}: not linear in C with a constant coefficient")
+    return _scale(cols[0], -1 / cols[1][0])
+
+
+def _compose_C(P, end):
+    """P(c, end(c)) as a univariate polynomial in c."""
+    out = ()
+    for (i, j), v in P.items():
+        out = _add(out, _scale(_mul(_power((F(0), F(1)), i), _power(end, j)), v))
+    return out
+
+
+def _sign_pattern(g, m, lo, hi):
+    """(sign on [-1, c_x), sign on (c_x, 1]) of g, c_x the root of m in [lo, hi] (in (-1, 1)), if g has
+    no other root in [-1, 1]; None if that fails."""
+    if not g or _eval(g, F(-1)) == 0 or _eval(g, F(1)) == 0:
+        return None
+    left, right = _sign(_eval(g, F(-1))), _sign(_eval(g, F(1)))
+    n = roots_in(g, F(-1), F(1))
+    if n == 0 and left == right:
+        return left, right
+    if n == 1 and left != right and not _divmod(g, m)[1] and roots_in(g, lo, hi) + (_eval(g, lo) == 0) == 1:
+        return left, right
+    return None
+
+
+def _check_region(content, fresh):
+    """The pieces of the admissible region: C < U4(c) for every c in [-1, 1]; C > L0(c) on [c_x, 1],
+    C > C_-(c) (the smaller root of D3(c, .)) on [-1, c_x]; c_x the root of the recorded quadratic."""
+    rec = decode.mapping(content.get("region"), "region", ("ends", "switch", "signs"))
+    ends = decode.mapping(rec["ends"], "region ends", tuple(_END_OF))
+    polys = {}
+    for end, cond in _END_OF.items():
+        polys[end] = _linear_root(fresh[cond], f"region end {end}")
+        expect(_poly(ends[end], f"region end {end}") == polys[end], f"region: the recorded end {end} is wrong")
+    sw = decode.mapping(rec["switch"], "region switch", ("poly", "interval"))
+    m = _poly(sw["poly"], "region switch poly")
+    lo, hi = _interval(sw["interval"], "region switch interval")
+    expect(len(m) >= 2 and F(-1) < lo and hi < F(1) and _isolates(m, lo, hi),
+           "region: the switch interval does not isolate one root of its polynomial inside (-1, 1)")
+    signs = decode.array(rec["signs"], "region signs", length=len(REGION_SIGNS))
+    seen = set()
+    for k, entry in enumerate(signs):
+        decode.mapping(entry, f"region signs[{k}]", ("end", "condition", "poly", "left", "right"))
+        key = (decode.string(entry["end"], f"region signs[{k}] end", allowed=_END_OF),
+               decode.string(entry["condition"], f"region signs[{k}] condition", allowed=CONDITIONS))
+        expect(key in REGION_SIGNS and key not in seen, f"region signs[{k}]: {key} is not required or repeated")
+        seen.add(key)
+        g = _compose_C(fresh[key[1]], polys[key[0]])
+        expect(_poly(entry["poly"], f"region signs[{k}] poly") == g, f"region signs[{k}]: {key} polynomial is wrong")
+        expect((entry["left"], entry["right"]) == REGION_SIGNS[key] == _sign_pattern(g, m, lo, hi),
+               f"region signs[{k}]: {key[1]} at C = {key[0]}(c) does not have the signs {REGION_SIGNS[key]}")
+    return (f"the admissible C at c in [-1, 1] is below {_show_poly(polys['U4'])} (lambda = 1/4) and above "
+            f"{_show_poly(polys['L0'])} (lambda = -1/4) for c >= c_x, above the smaller root of D3 (a complex "
+            f"pair on |lambda| = 1/4) for c <= c_x, c_x in [{lo}, {hi}]")
+
+
+def _show_poly(p):
+    return " + ".join(f"({x}) c^{k}" if k else f"({x})" for k, x in enumerate(p) if x)
+
+
 def verify_threshold_content(content):
     """Replay a threshold certificate's content; returns a :class:`ThresholdResult` or raises
     :class:`CheckFailure` naming the datum that does not replay."""
     decode.mapping(content, "content", ("schema", "tool", "conditions", "points", "cells", "point_rules",
-                                        "claim", "c_minus_one"))
+                                        "claim", "c_minus_one", "region"))
     expect(content["schema"] == SCHEMA, f"unknown schema {str(content['schema'])[:60]!r} (expected {SCHEMA})")
     tool = decode.mapping(content["tool"], "tool", ("name", "version"))
     expect(tool["name"] == "certify", f"tool {str(tool['name'])[:40]!r} is not certify")
@@ -627,8 +704,9 @@ def verify_threshold_content(content):
     point_inside = _check_point_truths(content, conds, points, cells)
     lower, upper, paper = _check_claim(content, points, cells, point_inside)
     note = _check_c_minus_one(content)
+    region = _check_region(content, hurwitz_cC())
     where = ("inside" if lower < paper < upper else "outside")
-    return ThresholdResult(lower, upper, paper, [f"the paper's {paper} is {where} it", note])
+    return ThresholdResult(lower, upper, paper, [f"the paper's {paper} is {where} it", note, region])
 
 
 def verify_threshold_file(path):
