@@ -190,13 +190,19 @@ def _refine_line(lo, hi):
 def refine_children(lo, hi):
     """The four child nets (child order of :data:`certify.regularity.CHILD_ORDER`).
 
-    lo, hi: 6x6 lists of ints (row m, column n).  Rows are refined along n, then columns
-    along m, to the 7x7 fine window 2..8; child 2r + s is fine rows 2+r..7+r, columns 2+s..7+s.
+    lo, hi: 6x6 lists of ints (row m, column n).  Rows are refined along n (:func:`_refine_line`), then
+    columns along m (the same rule on whole rows: the new rows 1, 3, 5 of the 7 are formed entrywise from
+    rows 0-3, 1-4, 2-5), to the 7x7 fine window 2..8; child 2r + s is fine rows 2+r..7+r, columns 2+s..7+s.
     """
     rows = [_refine_line(a, b) for a, b in zip(lo, hi)]                       # 6 x 7
-    cols = [_refine_line(a, b) for a, b in zip(zip(*[r[0] for r in rows]), zip(*[r[1] for r in rows]))]
-    f_lo = [list(row) for row in zip(*[c[0] for c in cols])]                  # 7 x 7, f[m][n]
-    f_hi = [list(row) for row in zip(*[c[1] for c in cols])]
+    L0, L1, L2, L3, L4, L5 = [r[0] for r in rows]
+    H0, H1, H2, H3, H4, H5 = [r[1] for r in rows]
+    f_lo = [L1, [(9 * (b + c) - a - d) >> 4 for a, b, c, d in zip(H0, L1, L2, H3)],
+            L2, [(9 * (b + c) - a - d) >> 4 for a, b, c, d in zip(H1, L2, L3, H4)],
+            L3, [(9 * (b + c) - a - d) >> 4 for a, b, c, d in zip(H2, L3, L4, H5)], L4]           # 7 x 7, f[m][n]
+    f_hi = [H1, [-((a + d - 9 * (b + c)) >> 4) for a, b, c, d in zip(L0, H1, H2, L3)],
+            H2, [-((a + d - 9 * (b + c)) >> 4) for a, b, c, d in zip(L1, H2, H3, L4)],
+            H3, [-((a + d - 9 * (b + c)) >> 4) for a, b, c, d in zip(L2, H3, H4, L5)], H4]
     return [([row[s:s + 6] for row in f_lo[r:r + 6]], [row[s:s + 6] for row in f_hi[r:r + 6]])
             for r in (0, 1) for s in (0, 1)]
 
@@ -218,9 +224,9 @@ def net_passes(lo, hi):
     every numerator and denominator below has a positive lower end: (ii)'s numerator is (i)'s
     margin at m + 1, (iii)'s denominator (i)'s margin at m, and (ii)'s denominator and (iii)'s
     numerator are 4 Delta_lo >= 4 delta_lo > 0 plus terms c_lo >= 0; so only the K comparisons
-    remain.
+    remain (:func:`_le_K`, written out in the loop).
     """
-    c_lo, c_hi = [], []
+    c_lo, c_hi, l2, l3, h2, h3 = [], [], [], [], [], []
     for (L0, L1, L2, L3, L4, L5), (H0, H1, H2, H3, H4, H5) in zip(lo, hi):
         a1, b1 = 2 * L1 - H0 - H2, 2 * H1 - L0 - L2
         a2, b2 = 2 * L2 - H1 - H3, 2 * H2 - L1 - L3
@@ -228,17 +234,22 @@ def net_passes(lo, hi):
         a4, b4 = 2 * L4 - H3 - H5, 2 * H4 - L3 - L5
         c_hi.append(max(b1, b2, b3, b4, -a1, -a2, -a3, -a4))
         c_lo.append(max(0, a1, a2, a3, a4, -b1, -b2, -b3, -b4))
+        l2.append(L2)
+        l3.append(L3)
+        h2.append(H2)
+        h3.append(H3)
     D_lo, D_hi, d_lo, d_hi = [], [], [], []
     for m in range(5):
-        a2, a3 = lo[m + 1][2] - hi[m][2], lo[m + 1][3] - hi[m][3]      # lower bounds of the differences
-        b2, b3 = hi[m + 1][2] - lo[m][2], hi[m + 1][3] - lo[m][3]      # upper bounds
-        low = min(a2, a3)
+        a2, a3 = l2[m + 1] - h2[m], l3[m + 1] - h3[m]      # lower bounds of the differences
+        b2, b3 = h2[m + 1] - l2[m], h3[m + 1] - l3[m]      # upper bounds
+        low, high = (a2, a3) if a2 < a3 else (a3, a2)
         if not (c_hi[m + 1] + c_hi[m] < 4 * low and low > 0):          # (i), and delta_lo > 0
             return False
-        D_lo.append(max(a2, a3))
-        D_hi.append(max(b2, b3))
-        d_lo.append(min(a2, a3))
-        d_hi.append(min(b2, b3))
+        D_lo.append(high)
+        d_lo.append(low)
+        low, high = (b2, b3) if b2 < b3 else (b3, b2)
+        D_hi.append(high)
+        d_hi.append(low)
     for m in range(4):
         s1, s2 = c_hi[m + 1] + c_hi[m], c_hi[m + 2] + c_hi[m + 1]
         t1, t2 = c_lo[m + 1] + c_lo[m], c_lo[m + 2] + c_lo[m + 1]
@@ -246,9 +257,10 @@ def net_passes(lo, hi):
         den2_lo, den2_hi = 4 * D_lo[m] + t1, 4 * D_hi[m] + s1
         num3_lo, num3_hi = 4 * D_lo[m + 1] + t2, 4 * D_hi[m + 1] + s2                  # (iii)
         den3_lo, den3_hi = 4 * d_lo[m] - s1, 4 * d_hi[m] - t1
-        if not (_le_K(den2_hi, num2_lo) and _le_K(num2_hi, den2_lo) and _le_K(den3_hi, num3_lo)
-                and _le_K(num3_hi, den3_lo)):
-            return False
+        for a, b in ((den2_hi, num2_lo), (num2_hi, den2_lo), (den3_hi, num3_lo), (num3_hi, den3_lo)):
+            d = a - 3 * b                                              # a <= K b, as _le_K
+            if d > 0 and d * d > 8 * b * b:
+                return False
     return True
 
 
