@@ -4,7 +4,8 @@ Without options: build the certificate (:func:`certify.condition4.build_threshol
 replay it with the checker (:func:`certify.check.replay_threshold.verify_threshold_content`) and
 print the exact admissible sigma interval.  ``-o FILE`` also writes it (atomically; the file is
 ``{"certificate": content, "content_sha256": ...}`` with no date, so it is byte-reproducible).
-``--verify FILE`` replays a recorded certificate instead: one OK or FAIL line.  Exit status: 0 OK,
+``--figure FILE`` draws the admissible region with the
+sigma lines of Fig. 3 (docs/figures/condition4.png).  ``--verify FILE`` replays a recorded certificate instead: one OK or FAIL line.  Exit status: 0 OK,
 1 a certificate that does not replay, 2 bad input (an unwritable output, an unreadable file).
 
 The lead hooks it into :mod:`certify.cli` with :func:`add_parser` and :func:`run` (or
@@ -26,6 +27,8 @@ def _configure(p):
     p.add_argument("-o", "--out", default=None, metavar="FILE",
                    help=f"write the certificate to FILE (the archive's copy: {DEFAULT_PATH})")
     p.add_argument("--verify", default=None, metavar="FILE", help="replay a recorded threshold certificate")
+    p.add_argument("--figure", default=None, metavar="FILE",
+                   help="also draw the admissible region with the sigma lines of Fig. 3 (PNG; needs certify[plot])")
     return p
 
 
@@ -75,6 +78,17 @@ def run(args, out=None):
             write_atomic_text(args.out, threshold_text(content))
         except OSError as exc:
             print(f"certify: error: {args.out}: {exc.strerror or exc}", file=sys.stderr)
+            return 2
+    if getattr(args, "figure", None):
+        from .condition4 import approx_draw_region
+        from .plot import MissingMatplotlib
+        try:
+            approx_draw_region(content, args.figure)
+        except MissingMatplotlib as exc:
+            print(f"certify: error: {exc}", file=sys.stderr)
+            return 2
+        except OSError as exc:
+            print(f"certify: error: {args.figure}: {exc.strerror or exc}", file=sys.stderr)
             return 2
     print(result.line() + (f" [written to {args.out}]" if args.out else ""), file=out)
     return 0

@@ -413,3 +413,11 @@ def test_forged_region(content):
     def dropped(f):
         f["region"]["signs"].pop()
     _rejects(_forge(content, dropped), "entries")
+
+
+def test_figure_reproducible(content, tmp_path):
+    pytest.importorskip("matplotlib")
+    from certify.condition4 import approx_draw_region
+    a = approx_draw_region(content, tmp_path / "a.png")
+    assert approx_draw_region(content, tmp_path / "b.png") == a and a[:8] == b"\x89PNG\r\n\x1a\n"
+    assert (ROOT / "docs" / "figures" / "condition4.png").read_bytes() == a
