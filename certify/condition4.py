@@ -293,7 +293,7 @@ def _region():
 _MEANING = {"a0": "q(-1) > 0 (boundary: a root lambda = -1/4)",
             "a1": "coefficient of w^3 > 0", "a2": "coefficient of w^2 > 0", "a3": "coefficient of w > 0",
             "a4": "q(1) > 0 (boundary: a root lambda = +1/4); along the line divided by 1 + c",
-            "D3": "a1 a2 a3 - a0 a3^2 - a1^2 a4 > 0 (boundary: a pair z, 1/z-bar, i.e. a complex pair on |lambda| = 1/4)"}
+            "D3": "a1 a2 a3 - a0 a3^2 - a1^2 a4 > 0 (zero: two roots with z1 z2 = 1; on the region's boundary a complex pair on |lambda| = 1/4)"}
 
 
 def build_threshold_certificate():

@@ -276,7 +276,7 @@ def test_file_hash_and_cli(tmp_path, capsys):
 # --- per valence ---------------------------------------------------------------------------------
 
 @pytest.mark.parametrize("name", ["li-ma-bao", "deng-ma", "novara-romani"])
-@pytest.mark.parametrize("N", [3, 5, 6, 7, 8, 12])
+@pytest.mark.parametrize("N", [3, 5, 6, 7, 8, 12, 49, 50])
 def test_shipped_schemes_inside_their_intervals(name, N):
     w = load_scheme(name).weights(N)
     intervals = admissible_C_intervals(N)
@@ -421,3 +421,15 @@ def test_figure_reproducible(content, tmp_path):
     a = approx_draw_region(content, tmp_path / "a.png")
     assert approx_draw_region(content, tmp_path / "b.png") == a and a[:8] == b"\x89PNG\r\n\x1a\n"
     assert (ROOT / "docs" / "figures" / "condition4.png").read_bytes() == a
+
+
+def test_novara_romani_sigma_outside_the_uniform_interval_yet_admissible():
+    """Novara-Romani's sigma_nu = 9/128 + 1/(256 (1 + c)) grows as c -> -1: at N = 49, nu = 24 it is
+    far above 19/48 (no single line works for every c), yet C_nu is admissible at its own c (the
+    per-c bound (25/64 - lower(c))/(1 + c) is larger still)."""
+    from certify.conditions import sigma
+    N, nu = 49, 24
+    w = load_scheme("novara-romani").weights(N)
+    s = sigma(w, nu)
+    assert (s - SIGMA_UPPER).sign() > 0 and (s - 1).sign() > 0
+    assert admissible(w.field.cos_turns(Fraction(nu, N)), fourier_sum(w, "gamma", nu))

@@ -16,7 +16,8 @@ D2 = a1 a2 - a0 a3, D3 = a3 D2 - a1^2 a4, D4 = a4 D3), every root of q is in the
 
 (with the a_i positive, D3 > 0 gives D2 > 0 and D4 > 0; conversely a stable real quartic has
 positive coefficients).  The boundary pieces: a4 = 0 (a root lambda = +1/4), a0 = 0 (lambda = -1/4),
-D3 = 0 (a pair z, 1/z-bar: a complex pair on |lambda| = 1/4).  These are polynomial inequalities
+D3 = 0 (two roots with z1 z2 = 1, w1 + w2 = 0; on the boundary of the region, where no root is
+outside the disc, a complex pair on |lambda| = 1/4).  These are polynomial inequalities
 in (c, C) with rational coefficients, recomputed here from the formula above.
 
 Along the paper's line C = 25/64 - sigma (1 + c) each condition becomes P(c, sigma) > 0 (a4 after
