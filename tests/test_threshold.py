@@ -433,3 +433,20 @@ def test_novara_romani_sigma_outside_the_uniform_interval_yet_admissible():
     s = sigma(w, nu)
     assert (s - SIGMA_UPPER).sign() > 0 and (s - 1).sign() > 0
     assert admissible(w.field.cos_turns(Fraction(nu, N)), fourier_sum(w, "gamma", nu))
+
+
+@pytest.mark.parametrize("name, N", [("novara-romani", 5), ("novara-romani", 6), ("deng-ma", 7), ("li-ma-bao", 3)])
+def test_quartic_is_the_charpoly_of_the_K3_piece(name, N):
+    """(4.5) as transcribed is the characteristic polynomial of a 4x4 piece of every block S-hat_nu
+    (exactly, in Q(zeta_M)): the theorem is about the model's eigenvalues, not only the paper's formula."""
+    from helpers import charpoly
+    from certify.model.blocks import dependency_pieces, fourier_blocks
+    w = load_scheme(name).weights(N)
+    F, blocks = w.field, fourier_blocks(w)
+    for nu in range(N):
+        block = blocks[nu]
+        c, C = F.cos_turns(Fraction(nu, N)), fourier_sum(w, "gamma", nu)
+        quartic = [F(Fraction(1, 2 ** 16)), (128 * C - 80 + 18 * c - 2 * c * c) / 2 ** 15,
+                   -Fraction(3, 2 ** 10) * (3 * c - 11), -C, F.one]
+        polys = [charpoly(block.submatrix(p), F) for p in dependency_pieces(block) if len(p) == 4]
+        assert any(all((a - b).is_zero() for a, b in zip(p, quartic)) for p in polys), nu
