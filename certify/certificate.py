@@ -12,7 +12,6 @@ so the same input gives the same bytes.  Canonical JSON: sorted keys, separators
 fsync, rename), so an interrupted run never leaves a partial certificate.
 """
 
-import json
 import os
 import tempfile
 import time
@@ -29,7 +28,7 @@ from .jacobian import check_jacobian, skipped_jacobian
 from .regularity import DEFAULT_MAX_NETS, check_regularity, skipped_regularity
 from .spectrum import analyse_spectrum
 
-__all__ = ["build_certificate", "certificate_text", "write_atomic_text", "certificate_path"]
+__all__ = ["build_certificate", "certificate_text", "write_atomic_text", "write_atomic_bytes", "certificate_path"]
 
 
 def _encode_value(v):
@@ -141,13 +140,19 @@ def certificate_path(out_dir, scheme_name, N):
 
 
 def write_atomic_text(path, text):
-    """Write text to path atomically: a crash leaves either the old file or the new one."""
+    """Write text (UTF-8) to path atomically: a crash leaves either the old file or the new one."""
+    write_atomic_bytes(path, text.encode("utf-8"))
+
+
+def write_atomic_bytes(path, data):
+    """Write bytes to path atomically (a temporary file in the same folder, fsync, rename): a crash
+    leaves either the old file or the new one, and an error removes the temporary file."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
     try:
-        with os.fdopen(fd, "w") as fh:
-            fh.write(text)
+        with os.fdopen(fd, "wb") as fh:
+            fh.write(data)
             fh.flush()
             os.fsync(fh.fileno())
         umask = os.umask(0)

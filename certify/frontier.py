@@ -49,7 +49,7 @@ import numpy as np
 
 from . import __version__
 from .executor import Lost, check_available, map_unordered, open_executor, parse_executor
-from .model.nets import CHECKS, PATCHES, layout
+from .model.nets import CHECKS, layout
 from .model.scheme import SchemeError, available_schemes, load_scheme, scheme_from_data
 
 __all__ = ["frontier_main", "frontier_valence", "parse_depths", "subtree_at", "tree_nodes", "summarise", "format_text",

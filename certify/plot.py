@@ -27,11 +27,10 @@ without matplotlib (the optional extra ``certify[plot]``) it prints how to insta
 
 import argparse
 import io
-import os
 import sys
-import tempfile
 from pathlib import Path
 
+from .certificate import write_atomic_bytes
 from .plot_data import PlotError, charmap_data, quadtree_data, read_certificate, spectrum_data, trend_rows
 
 __all__ = ["KINDS", "FORMATS", "STYLE", "DEFAULT_SIZE", "DEFAULT_DPI", "MissingMatplotlib", "matplotlib_module",
@@ -149,28 +148,11 @@ def render_bytes(kind, source, fmt="png", size=None, dpi=DEFAULT_DPI, zoom=None,
         return figure_bytes(fig, fmt)
 
 
-def _write_atomic_bytes(path, data):
-    """Write bytes to path atomically: a crash leaves either the old file or the new one."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    try:
-        with os.fdopen(fd, "wb") as fh:
-            fh.write(data)
-        umask = os.umask(0)
-        os.umask(umask)
-        os.chmod(tmp, 0o666 & ~umask)
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
-
-
 def render(kind, source, out, size=None, dpi=DEFAULT_DPI, zoom=None, patch=None):
     """Draw one figure of ``source`` (a certificate file, a folder for 'trends') to the file ``out``
     (format by its extension).  Raises PlotError or MissingMatplotlib."""
     fmt = _format_of(out)
-    _write_atomic_bytes(out, render_bytes(kind, source, fmt, size=size, dpi=dpi, zoom=zoom, patch=patch))
+    write_atomic_bytes(out, render_bytes(kind, source, fmt, size=size, dpi=dpi, zoom=zoom, patch=patch))
 
 
 # ------------------------------------------------------------------------ command line
@@ -233,7 +215,7 @@ def _run(argv):
     data = render_bytes(args.kind, source, fmt, size=size, dpi=args.dpi,
                         zoom=_zoom(args.zoom) if args.zoom is not None else None,
                         patch=_patch(args.patch) if args.patch is not None else None)
-    _write_atomic_bytes(args.output, data)
+    write_atomic_bytes(args.output, data)
     return 0
 
 

@@ -35,7 +35,7 @@ from pathlib import Path
 from .check.decode import array, ball_parts, boolean, cball, decimal, exact_coeffs, integer, mapping, string
 from .check.envelope import read_envelope
 from .check.errors import CheckFailure
-from .model.nets import CHECKS, PATCHES, net_layout
+from .model.nets import CHECKS, net_layout
 from .model.topology import INDEX, POINTS, normalize
 from .regularity import CHILD_ORDER
 
