@@ -184,6 +184,7 @@ def test_forged_polynomials(content):
 
 def test_forged_claim(content):
     _rejects(_forge(content, lambda f: f["claim"].update(sigma_lower="29/1024")))
+    _rejects(_forge(content, lambda f: f["claim"].update(paper_sigma="1/64")), "paper")
     _rejects(_forge(content, lambda f: f["claim"].update(lower_point=f["claim"]["lower_point"] - 1)), "claim")
     _rejects(_forge(content, lambda f: f["claim"].update(upper_point=f["claim"]["upper_point"] + 1)), "claim")
 

@@ -63,6 +63,7 @@ COMPONENTS = ("c=1", "c=-1", "resultant")
 MAX_DEGREE = 64          # of any recorded univariate polynomial
 MAX_POINTS = 256         # critical points on the sigma-line
 MAX_TERMS = 256          # terms of a recorded bivariate polynomial
+PAPER_SIGMA = Fraction(29, 2 ** 10)   # Condition 4.a's threshold as the paper states it
 F = Fraction
 
 
@@ -593,6 +594,7 @@ def _check_claim(content, points, cells, point_inside):
         expect(points[k][4] == value, f"claim {key}: {value} is not the exact root of point {k}")
         ends.append(value)
     paper = decode.rational(claim["paper_sigma"], "claim paper_sigma")
+    expect(paper == PAPER_SIGMA, f"claim paper_sigma: {paper} is not the paper's 29/2^10")
     return ends[0], ends[1], paper
 
 
