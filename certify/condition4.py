@@ -426,6 +426,27 @@ def _approx_lower_D3(content, cs):
     return np.array(out)
 
 
+def _approx_panel(ax, curves, sigmas, ends, xlim, ylim):
+    """approx_: one panel of the region figure (float curves from :func:`approx_draw_region`)."""
+    cs, lower, upper, L0, c_x = curves
+    right, left = cs >= c_x, cs <= c_x
+    ax.fill_between(cs, lower, upper, color="#d9ead3", label="all |lambda_3..6| < 1/4")
+    ax.plot(cs, upper, color="#1b7837", lw=1.6, label="lambda = +1/4 (a4 = 0)")
+    ax.plot(cs[right], L0[right], color="#2166ac", lw=1.6, label="lambda = -1/4 (a0 = 0)")
+    ax.plot(cs[left], lower[left], color="#762a83", lw=1.6, label="complex pair on |lambda| = 1/4 (D3 = 0)")
+    for s in sigmas:
+        red = s == PAPER_SIGMA
+        ax.plot(cs, 25 / 64 - float(s) * (1 + cs), color="#d73027" if red else "0.45", lw=1.8 if red else 0.7,
+                label="sigma = 29/2^10 (paper)" if red else ("sigma_i = (13 + 4i)/2^10" if s == sigmas[0] else None))
+    for s, style in zip(ends, ("--", ":")):
+        ax.plot(cs, 25 / 64 - float(s) * (1 + cs), color="k", ls=style, lw=1.2, label=f"sigma = {s} (exact end)")
+    ax.axvline(c_x, color="0.6", lw=0.6)
+    ax.set_xlim(*xlim)
+    ax.set_ylim(*ylim)
+    ax.set_xlabel("c = cos(2 pi nu / N)")
+    ax.set_ylabel("C = C_nu")
+
+
 def approx_draw_region(content, out, fmt="png"):
     """approx_: the admissible region in (c, C) with the sigma lines of Fig. 3, drawn from the
     certificate's recorded ends (two panels: the whole region, and the corner c -> 1 where the lines
@@ -438,38 +459,21 @@ def approx_draw_region(content, out, fmt="png"):
     c_x = float(sum(Fraction(x) for x in region["switch"]["interval"]) / 2)
     U4, L0 = (np.poly1d(_approx_poly(region["ends"][k])) for k in ("U4", "L0"))
     cs = np.linspace(-1, 1, 801)
-    lower = np.where(cs >= c_x, L0(cs), _approx_lower_D3(content, cs))
+    curves = (cs, np.where(cs >= c_x, L0(cs), _approx_lower_D3(content, cs)), U4(cs), L0(cs), c_x)
     sigmas = [Fraction(13 + 4 * i, 2 ** 10) for i in range(9)]
-    lo_s, hi_s = Fraction(content["claim"]["sigma_lower"]), Fraction(content["claim"]["sigma_upper"])
+    ends = [Fraction(content["claim"][k]) for k in ("sigma_lower", "sigma_upper")]
     with mpl.rc_context(STYLE):
         fig = Figure(figsize=(11, 5.4), dpi=100, layout="constrained")
         axes = fig.subplots(1, 2)
         for ax, (xlim, ylim) in zip(axes, (((-1, 1), (-0.6, 0.45)), ((0.7, 1.0), (0.330, 0.356)))):
-            ax.fill_between(cs, lower, U4(cs), color="#d9ead3", label="all |lambda_3..6| < 1/4")
-            ax.plot(cs, U4(cs), color="#1b7837", lw=1.6, label="lambda = +1/4 (a4 = 0)")
-            right, left = cs >= c_x, cs <= c_x
-            ax.plot(cs[right], L0(cs[right]), color="#2166ac", lw=1.6, label="lambda = -1/4 (a0 = 0)")
-            ax.plot(cs[left], lower[left], color="#762a83", lw=1.6, label="complex pair on |lambda| = 1/4 (D3 = 0)")
-            for s in sigmas:
-                red = s == Fraction(29, 2 ** 10)
-                ax.plot(cs, float(Fraction(25, 64)) - float(s) * (1 + cs), color="#d73027" if red else "0.45",
-                        lw=1.8 if red else 0.7,
-                        label="sigma = 29/2^10 (paper)" if red else ("sigma_i = (13 + 4i)/2^10" if s == sigmas[0] else None))
-            for s, style, name in ((lo_s, "--", "9/320"), (hi_s, ":", "19/48")):
-                ax.plot(cs, float(Fraction(25, 64)) - float(s) * (1 + cs), color="k", ls=style, lw=1.2,
-                        label=f"sigma = {name} (exact end)")
-            ax.axvline(c_x, color="0.6", lw=0.6)
-            ax.set_xlim(*xlim)
-            ax.set_ylim(*ylim)
-            ax.set_xlabel("c = cos(2 pi nu / N)")
-            ax.set_ylabel("C = C_nu")
+            _approx_panel(ax, curves, sigmas, ends, xlim, ylim)
         axes[0].set_title("the admissible region and the lines of Fig. 3")
-        axes[1].set_title("near c = 1: lines with sigma < 9/320 leave through lambda = 1/4")
+        axes[1].set_title(f"near c = 1: lines with sigma < {ends[0]} leave through lambda = 1/4")
         axes[0].text(c_x, -0.58, " c_x", color="0.4", fontsize=8)
         handles, labels = axes[0].get_legend_handles_labels()
         fig.legend(handles, labels, loc="outside lower center", ncol=4, fontsize=8, frameon=False)
-        fig.suptitle("Condition 4.a: C = 25/64 - sigma (1 + c) keeps |lambda_3..6| < 1/4 for all c in (-1, 1] "
-                     "iff 9/320 < sigma < 19/48")
+        fig.suptitle(f"Condition 4.a: C = 25/64 - sigma (1 + c) keeps |lambda_3..6| < 1/4 for all c in (-1, 1] "
+                     f"iff {ends[0]} < sigma < {ends[1]}")
         data = figure_bytes(fig, fmt)
     Path(out).parent.mkdir(parents=True, exist_ok=True)
     Path(out).write_bytes(data)
