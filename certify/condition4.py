@@ -380,22 +380,29 @@ def _d3_root_ball(c, larger, prec=128):
 def admissible_C_intervals(N):
     """Per nu = 0..N-1, the exact admissible open C-interval at c = cos(2 pi nu/N) (Q(zeta_N)).
 
-    Each entry {"nu", "c", "lower", "upper"}: an end is (condition, exact value) when it is the root
-    of a condition linear in C (upper: a4, C = (349 - 27c - c^2)/960, the root lambda = 1/4; lower:
-    a0, C = -(c^2 - 45c + 429)/960, the root lambda = -1/4) and every other condition holds strictly
-    there (decided exactly), else ("D3", Arb ball): a root in C of the quadratic D3(c, C) = 0 (a
-    complex pair on |lambda| = 1/4).  The interval is open: C_nu is admissible iff lower < C_nu < upper
-    (:func:`admissible` decides that exactly)."""
+    Each entry {"nu", "c", "lower", "upper", "D3_quadratic", "sigma"}: an end is (condition, exact
+    value) when it is the root of a condition linear in C (upper: a4, C = (349 - 27c - c^2)/960, the
+    root lambda = 1/4; lower: a0, C = -(c^2 - 45c + 429)/960, the root lambda = -1/4) and every other
+    condition holds strictly there (decided exactly), else ("D3", Arb ball): the smaller (larger)
+    root in C of the quadratic D3(c, C) = 0 whose exact coefficients (lowest first) are
+    "D3_quadratic" (a complex pair on |lambda| = 1/4).  The interval is open: C_nu is admissible iff
+    lower < C_nu < upper (:func:`admissible` decides that exactly).  "sigma" is the same interval on
+    the line C = 25/64 - sigma (1 + c): (sigma_lo, sigma_hi) with sigma = (25/64 - C)/(1 + c), exact
+    or an Arb ball; None at c = -1, where the line is the single point C = 25/64."""
     F = field(N)
     cC = conditions_cC()
     out = []
     for nu in range(N):
         c = F.cos_turns(Fraction(nu, N))
-        entry = {"nu": nu, "c": c}
+        entry = {"nu": nu, "c": c, "D3_quadratic": _in_C(cC["D3"], c)}
         for side, names, larger in (("upper", _UPPER, True), ("lower", _LOWER, False)):
             entry[side] = next(((n, v) for n in names
                                 if (v := _end(n, _linear_end(cC[n], c), c)) is not None),
                                ("D3", _d3_root_ball(c, larger)))
+        one_plus = 1 + c
+        entry["sigma"] = None if one_plus.is_zero() else tuple(
+            (Fraction(25, 64) - v) / one_plus if n != "D3" else (25 / 64 - v) / one_plus.to_acb(128).real
+            for n, v in (entry["upper"], entry["lower"]))
         out.append(entry)
     return out
 

@@ -451,3 +451,21 @@ def test_quartic_is_the_charpoly_of_the_K3_piece(name, N):
                    -Fraction(3, 2 ** 10) * (3 * c - 11), -C, F.one]
         polys = [charpoly(block.submatrix(p), F) for p in dependency_pieces(block) if len(p) == 4]
         assert any(all((a - b).is_zero() for a, b in zip(p, quartic)) for p in polys), nu
+
+
+def test_sigma_form_per_nu():
+    """On the line, the exact per-c interval: sigma > (c + 26)/960 (from a4, exactly), and the upper
+    end (c^2 - 45c + 804)/(960 (1 + c)) where the lower C-end is L0; the uniform ends are the c = 1 values."""
+    for e in admissible_C_intervals(12):
+        c = e["c"]
+        if e["sigma"] is None:
+            assert e["nu"] == 6
+            continue
+        lo, hi = e["sigma"]
+        assert lo == (c + 26) / 960
+        if e["lower"][0] == "a0":
+            assert hi == (c * c - 45 * c + 804) / (960 * (1 + c))
+        if e["nu"] == 0:
+            assert (lo, hi) == (SIGMA_LOWER, SIGMA_UPPER)
+        a, b, g = e["D3_quadratic"][::-1]
+        assert len(e["D3_quadratic"]) == 3 and a == Fraction(-289, 4)
