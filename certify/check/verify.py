@@ -12,12 +12,16 @@ What it does, per certificate file (each step fails closed with a one-line reaso
    must equal the recorded ones.  Whether a scheme file of that name is found (``schemes_dir``, or
    ``scheme_file``) and holds the same definition is reported beside the result (with
    ``strict``, anything but a match fails);
-4. every claim of :func:`certify.check.decisions.required_claims` is replayed, in the checker's own
+4. the content holds exactly the documented fields (:data:`CONTENT_KEYS`) and each claim exactly
+   :data:`CLAIM_KEYS`; its prose (checks, method, reason) is bounded text that people read and the
+   checker does not (a claim's evidence is its result and values: Table 3's recorded values must be
+   exactly the replayed ones);
+5. every claim of :func:`certify.check.decisions.required_claims` is replayed, in the checker's own
    dependency order (:data:`certify.check.decisions.REPLAY_ORDER`), each by its own rule: exact claims
    in exact arithmetic (Q(zeta_M)), every inequality in an interval arithmetic that does not use
    python-flint (:mod:`certify.check.intervals`); quadtrees of Condition 5.a are followed as
    recorded, never searched; the recorded list must hold exactly these claims, in any order;
-5. the summary is recomputed from the replayed claims by the decision rules of
+6. the summary is recomputed from the replayed claims by the decision rules of
    :mod:`certify.check.decisions` and compared.
 
 It trusts: the model (:mod:`certify.model`), mpmath's interval arithmetic, Python's integers and
@@ -52,18 +56,34 @@ MAX_N = MAX_VALENCE           # the largest valence a certificate may claim
 MAX_DEPTH_OPTION = MAX_TREE_DEPTH   # the largest depth cap a certificate may record (quadtrees are bounded by it)
 MAX_NETS_OPTION = 1 << 30     # the largest Condition 5.a net budget (nets per level) a certificate may record
 OPTIONS = ("max_depth", "max_nets")
+CONTENT_KEYS = ("N", "claims", "field", "jacobian", "options", "regularity", "schema", "scheme", "spectrum", "summary",
+                "tool", "weights")          # exactly these: no unreplayed datum rides along in a certificate
+CLAIM_KEYS = ("name", "checks", "method", "result", "values", "reason")
+MAX_TEXT = 1 << 20            # prose of a claim (checks, method, reason): read by people, never by the checker
 TOOL_VERSIONS = re.compile(r"0\.3\.[0-9]+")    # certify versions whose certificate format this checker reads
 
 # ------------------------------------------------------------------------ Table 3 (exact + intervals)
 
 
-def _replay_equalities(r, claim, targets):
-    """Each recorded value must equal its definition (3.2) exactly; result = all equal targets."""
+def _expect_value_labels(claim, labels):
+    """The claim records exactly these values (no unchecked extra value a report could show)."""
+    values = mapping(claim.get("values"), f"claim {claim['name']}: values")
+    extra, missing = set(values) - set(labels), set(labels) - set(values)
+    _expect(not extra and not missing, f"claim {claim['name']}: values "
+            + (f"not replayed: {sorted(extra)[:4]}" if extra else f"missing: {sorted(missing)[:4]}"))
+
+
+def _replay_equalities(r, claim, targets, shown=()):
+    """Each recorded value must equal its definition (3.2) exactly; result = all equal targets.
+    ``shown``: further values recorded for the reader, (label, family, nu), also checked exactly."""
+    _expect_value_labels(claim, list(targets) + [label for label, _, _ in shown])
     ok = True
     for label, (family, nu, target) in targets.items():
         recomputed = (r.fourier("beta", 0) + r.fourier("gamma", 0)) if family == "B+C" else r.fourier(family, nu)
         _expect(r.value(claim, label) == recomputed, f"claim {claim['name']}: recorded {label} is wrong")
         ok = ok and recomputed == target
+    for label, family, nu in shown:
+        _expect(r.value(claim, label) == r.fourier(family, nu), f"claim {claim['name']}: recorded {label} is wrong")
     return ok
 
 
@@ -72,7 +92,8 @@ def replay_condition(r, claim):
     N = r.N
     half, five8 = Fraction(1, 2), Fraction(5, 8)
     if number == "1":
-        return _replay_equalities(r, claim, {"A_0": ("alpha", 0, half), "B_0+C_0": ("B+C", 0, Fraction(13, 16))})
+        return _replay_equalities(r, claim, {"A_0": ("alpha", 0, half), "B_0+C_0": ("B+C", 0, Fraction(13, 16))},
+                                  shown=[("B_0", "beta", 0), ("C_0", "gamma", 0)])
     if number == "2":
         return _replay_equalities(r, claim, {"A_1": ("alpha", 1, five8), f"A_{N - 1}": ("alpha", N - 1, five8)})
     if number == "3":
@@ -81,29 +102,38 @@ def replay_condition(r, claim):
     return replay_condition4(r, claim)
 
 
+def _condition4_at(r, claim, nu):
+    """(verdict at nu: "holds" | "fails" | "undefined", whether sigma_nu is recorded) of Condition 4:
+    sigma_nu (1 + cos) = 25/64 - C_nu exactly; sigma_nu >= 29/2^10 by intervals."""
+    F = r.F
+    C = r.fourier("gamma", nu)
+    _expect(r.value(claim, f"C_{nu}") == C, f"claim {claim['name']}: recorded C_{nu} is wrong")
+    if C != C.conj():
+        return "fails", False
+    one_plus_cos = 1 + F.cos_turns(Fraction(nu, r.N))
+    if one_plus_cos == F.zero:
+        return ("holds" if C == Fraction(25, 64) else "undefined"), False
+    s = r.value(claim, f"sigma_{nu}")
+    _expect(s * one_plus_cos == Fraction(25, 64) - C, f"claim {claim['name']}: recorded sigma_{nu} is wrong")
+    diff = s - Fraction(29, 2 ** 10)
+    if diff == F.zero:
+        return "holds", True
+    lo, hi = real_interval(diff)
+    _expect(lo > 0 or hi < 0, f"claim {claim['name']}: sign of sigma_{nu} - 29/2^10 undecided by intervals")
+    return ("holds" if lo > 0 else "fails"), True
+
+
 def replay_condition4(r, claim):
-    """Condition 4: sigma_nu (1 + cos) = 25/64 - C_nu exactly; sigma_nu >= 29/2^10 by intervals."""
-    F, N = r.F, r.N
-    ok = True
-    for nu in range(N):
-        C = r.fourier("gamma", nu)
-        _expect(r.value(claim, f"C_{nu}") == C, f"claim {claim['name']}: recorded C_{nu} is wrong")
-        if C != C.conj():
-            ok = False
-            continue
-        one_plus_cos = 1 + F.cos_turns(Fraction(nu, N))
-        if one_plus_cos == F.zero:
-            ok = ok and C == Fraction(25, 64)
-            continue
-        s = r.value(claim, f"sigma_{nu}")
-        _expect(s * one_plus_cos == Fraction(25, 64) - C, f"claim {claim['name']}: recorded sigma_{nu} is wrong")
-        diff = s - Fraction(29, 2 ** 10)
-        if diff == F.zero:
-            continue
-        lo, hi = real_interval(diff)
-        _expect(lo > 0 or hi < 0, f"claim {claim['name']}: sign of sigma_{nu} - 29/2^10 undecided by intervals")
-        ok = ok and lo > 0
-    return ok
+    """Condition 4 at every nu (:func:`_condition4_at`); the recorded per-nu verdicts must be these."""
+    per_nu, labels = {}, ["per_nu"]
+    for nu in range(r.N):
+        labels.append(f"C_{nu}")
+        per_nu[str(nu)], has_sigma = _condition4_at(r, claim, nu)
+        labels += [f"sigma_{nu}"] if has_sigma else []
+    _expect_value_labels(claim, labels)
+    _expect(claim["values"]["per_nu"] == per_nu, f"claim {claim['name']}: recorded per_nu verdicts are not the "
+                                                 f"replayed ones")
+    return all(v == "holds" for v in per_nu.values())
 
 
 def replay_symmetry(r, claim):
@@ -231,6 +261,7 @@ def _check_tool_and_options(content):
 def verify_content(content, log=None):
     """Replay the claims of a certificate's content; returns its summary or raises CheckFailure."""
     N = integer(content.get("N"), "N", 3, MAX_N)
+    _expect_keys(content, CONTENT_KEYS, "certificate")
     max_depth = _check_tool_and_options(content)
     scheme, weights = _weights(content, N)
     _expect(integer(mapping(content.get("field"), "field", ("M",))["M"], "field.M", 1) == weights.field.M,
@@ -238,8 +269,10 @@ def verify_content(content, log=None):
     claims = array(content.get("claims"), "claims")
     by_name = {}
     for k, claim in enumerate(claims):
-        mapping(claim, f"claims[{k}]", ("name", "result"))
+        _expect_keys(claim, CLAIM_KEYS, f"claims[{k}]")
         name = string(claim["name"], f"claims[{k}].name", required_claims(N))
+        for key in ("checks", "method", "reason"):
+            string(claim[key], f"claim {name}: {key}", max_len=MAX_TEXT)
         _expect(name not in by_name, f"claims: claim {name} is listed twice")
         by_name[name] = claim
     missing = required_claims(N) - set(by_name)
@@ -263,6 +296,9 @@ def verify_content(content, log=None):
         r.results[name] = result
         if log:
             log(f"  {name}: {claim.get('checks', '')} -> replayed: {_verdict_words(result)}")
+    jacobian_option = mapping(content.get("jacobian"), "jacobian", ("max_depth_option",))["max_depth_option"]
+    _expect(jacobian_option == max_depth and type(jacobian_option) is int,
+            f"jacobian: max_depth_option {str(jacobian_option)[:20]} is not options.max_depth {max_depth}")
     depth, _ = r.cache.get("regularity_counts", (0, 0))
     _expect(depth <= max_depth, f"condition_5a: a quadtree of depth {depth} exceeds the recorded max_depth {max_depth}")
     try:
@@ -272,6 +308,13 @@ def verify_content(content, log=None):
     except Exception as exc:
         raise CheckFailure(f"summary: malformed ({type(exc).__name__}: {str(exc)[:120]})") from None
     return scheme, content["summary"]
+
+
+def _expect_keys(obj, keys, what):
+    """obj is a dict with exactly the keys ``keys``."""
+    mapping(obj, what, keys)
+    extra = sorted(set(obj) - set(keys))
+    _expect(not extra, f"{what}: unknown field(s) {[str(k)[:30] for k in extra[:4]]}")
 
 
 def _verdict_words(result):
