@@ -18,8 +18,9 @@ from functools import lru_cache
 from math import isqrt
 
 from mpmath import iv
+from mpmath.libmp import mpf_neg, mpi_cos_sin
 
-__all__ = ["Box", "zeta_box", "zeta_grid", "enclose", "enclose_grid", "real_interval", "sqrt_upper", "PRECISIONS"]
+__all__ = ["Box", "zeta_box", "zeta_grid", "enclose", "enclose_ints", "enclose_grid", "real_interval", "sqrt_upper", "PRECISIONS"]
 
 PRECISIONS = (64, 128, 256, 512, 1024, 2048)
 
@@ -35,12 +36,24 @@ def _iv_precision(prec):
         iv.prec = old
 
 
-def _fraction(raw):
-    """An mpmath raw binary number (sign, mantissa, exponent, bitcount) as an exact Fraction."""
+def _raw_check(raw):
+    """The raw binary number (sign, mantissa, exponent, bitcount) of a finite mpmath endpoint."""
     sign, man, exp, bc = raw
     if man == 0 and (exp, bc) != (0, 0):
         raise ArithmeticError("interval endpoint is infinite or NaN")
-    return (-1) ** sign * Fraction(man) * Fraction(2) ** exp
+    return -man if sign else man, exp
+
+
+def _fraction(raw):
+    """An mpmath raw binary number (sign, mantissa, exponent, bitcount) as an exact Fraction."""
+    n, exp = _raw_check(raw)
+    return Fraction(n << exp) if exp >= 0 else Fraction(n, 1 << -exp)
+
+
+def _floor_grid(raw, prec):
+    """floor(v 2^prec) of the raw binary number v, exactly (>> is floor division by a power of 2)."""
+    n, exp = _raw_check(raw)
+    return n << (exp + prec) if exp + prec >= 0 else n >> -(exp + prec)
 
 
 def _iv_bounds(value):
@@ -116,28 +129,36 @@ def sqrt_lower(q, bits=64):
 
 
 @lru_cache(maxsize=1 << 14)
-def zeta_box(k, M, prec):
-    """A Box containing exp(2 pi i k / M), from mpmath interval cos and sin at prec bits."""
+def _zeta_raw(k, M, prec):
+    """The raw endpoints (cos_lo, cos_hi, sin_lo, sin_hi) of mpmath's interval cos and sin of
+    2 pi k / M at prec bits: ``mpi_cos_sin`` is what ``iv.cos`` and ``iv.sin`` evaluate (each keeps
+    one of its two results), called once for both."""
     with _iv_precision(prec):
         angle = 2 * iv.pi * k / M
-        return Box(_iv_bounds(iv.cos(angle)), _iv_bounds(iv.sin(angle)))
+        (cl, ch), (sl, sh) = mpi_cos_sin(angle._mpi_, iv.prec)
+    return cl, ch, sl, sh
+
+
+@lru_cache(maxsize=1 << 14)
+def zeta_box(k, M, prec):
+    """A Box containing exp(2 pi i k / M), from mpmath interval cos and sin at prec bits."""
+    cl, ch, sl, sh = _zeta_raw(k, M, prec)
+    return Box((_fraction(cl), _fraction(ch)), (_fraction(sl), _fraction(sh)))
 
 
 @lru_cache(maxsize=1 << 14)
 def _zeta_grid(k, M, prec):
-    """Integers (re_lo, re_hi, im_lo, im_hi) in units 2^-prec around exp(2 pi i k / M) (outward)."""
-    box = zeta_box(k, M, prec)
-    out = []
-    for lo, hi in (box.re, box.im):
-        lo, hi = lo * 2 ** prec, hi * 2 ** prec
-        out += [lo.numerator // lo.denominator, -((-hi.numerator) // hi.denominator)]
-    return tuple(out)
+    """Integers (re_lo, re_hi, im_lo, im_hi) in units 2^-prec around exp(2 pi i k / M) (outward): the
+    floors and ceilings of :func:`zeta_box` times 2^prec, read from the raw endpoints."""
+    cl, ch, sl, sh = _zeta_raw(k, M, prec)
+    return (_floor_grid(cl, prec), -_floor_grid(mpf_neg(ch), prec),
+            _floor_grid(sl, prec), -_floor_grid(mpf_neg(sh), prec))
 
 
 zeta_grid = _zeta_grid
 
 
-def _enclose_ints(x, prec):
+def enclose_ints(x, prec):
     """Integers (re_lo, re_hi, im_lo, im_hi, D) with x in [re_lo, re_hi] 2^-prec / D + i [im_lo, im_hi] 2^-prec / D:
     x = sum_k n_k zeta_M^k / D with integers n_k, D > 0, each zeta_M^k enclosed on the grid 2^-prec
     (outward, :func:`zeta_grid`), the sum formed exactly in integers."""
@@ -156,8 +177,8 @@ def _enclose_ints(x, prec):
 
 
 def enclose(x, prec=128):
-    """A Box containing the exact complex value of a cyclotomic number x (:func:`_enclose_ints`)."""
-    re_lo, re_hi, im_lo, im_hi, D = _enclose_ints(x, prec)
+    """A Box containing the exact complex value of a cyclotomic number x (:func:`enclose_ints`)."""
+    re_lo, re_hi, im_lo, im_hi, D = enclose_ints(x, prec)
     scale = D << prec
     return Box((Fraction(re_lo, scale), Fraction(re_hi, scale)), (Fraction(im_lo, scale), Fraction(im_hi, scale)))
 
@@ -166,7 +187,7 @@ def enclose_grid(x, P):
     """Integers (re_lo, re_hi, im_lo, im_hi) with x in [re_lo, re_hi] 2^-P + i [im_lo, im_hi] 2^-P:
     :func:`enclose` at P + 8 bits, rounded outward to the grid 2^-P (floor and ceiling of n / (D 2^8),
     in integers)."""
-    re_lo, re_hi, im_lo, im_hi, D = _enclose_ints(x, P + 8)
+    re_lo, re_hi, im_lo, im_hi, D = enclose_ints(x, P + 8)
     s = D << 8
     return re_lo // s, -(-re_hi // s), im_lo // s, -(-im_hi // s)
 

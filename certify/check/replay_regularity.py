@@ -46,7 +46,7 @@ from ..model.poly import dot
 from ..model.topology import POINTS
 from .decode import array, boolean, cball, integer, mapping, string
 from .errors import CheckFailure
-from .intervals import enclose, zeta_grid
+from .intervals import enclose_ints, zeta_grid
 
 __all__ = ["REPLAY_REGULARITY", "Q_BITS", "MAX_TREE_CHARS", "MAX_TREES_CHARS", "MAX_TREE_DEPTH", "MAX_NET_BITS",
            "net_passes", "refine_children"]
@@ -118,7 +118,7 @@ def replay_eigenvector(r, claim):
 def _ball_contains(x, bounds):
     """The exact complex number x lies in the rectangle ((re_lo, re_hi), (im_lo, im_hi)): a part that
     is a point interval exactly (:func:`_coordinate_in`), the others by one enclosure of x per
-    precision, sharpened until both fit (or the cap)."""
+    precision (:func:`_enclosure`), sharpened until both fit (or the cap)."""
     parts = [(lo, hi, part) for (lo, hi), part in zip(bounds, ("re", "im"))]
     if not all(_coordinate_in(x, part, lo, hi) for lo, hi, part in parts if lo == hi):
         return False
@@ -126,10 +126,23 @@ def _ball_contains(x, bounds):
     for prec in _PRECS:
         if not todo:
             return True
-        box = enclose(x, prec)
-        todo = [(lo, hi, part) for lo, hi, part in todo
-                if not (lo <= (box.re if part == "re" else box.im)[0] and (box.re if part == "re" else box.im)[1] <= hi)]
+        box = _enclosure(x, prec)
+        todo = [(lo, hi, part) for lo, hi, part in todo if not _within(lo, hi, box[part], box["scale"])]
     return not todo
+
+
+def _enclosure(x, prec):
+    """{"re": (a, b), "im": (c, d), "scale": S}: x in [a, b] / S + i [c, d] / S, integers, S > 0
+    (:func:`certify.check.intervals.enclose_ints`, S = D 2^prec)."""
+    re_lo, re_hi, im_lo, im_hi, D = enclose_ints(x, prec)
+    return {"re": (re_lo, re_hi), "im": (im_lo, im_hi), "scale": D << prec}
+
+
+def _within(lo, hi, ends, scale):
+    """lo <= ends[0] / scale and ends[1] / scale <= hi, exactly (rationals lo, hi: Fractions or ints;
+    integers ends; scale > 0)."""
+    return (lo.numerator * scale <= ends[0] * lo.denominator
+            and ends[1] * hi.denominator <= hi.numerator * scale)
 
 
 def _coordinate_in(x, part, lo, hi):
@@ -149,11 +162,11 @@ def _coordinate_in(x, part, lo, hi):
         if part == "re" or lo == 0:
             return True
     for prec in _PRECS:
-        box = enclose(x, prec)
-        low, high = box.re if part == "re" else box.im
+        box = _enclosure(x, prec)
+        low, high = box[part]                            # the signs of low / scale and high / scale
         if lo == hi and ((low > 0) if lo > 0 else (high < 0)):
             return True                                  # the sign of the exact Im x
-        if lo != hi and lo <= low and high <= hi:
+        if lo != hi and _within(lo, hi, box[part], box["scale"]):
             return True
     return False
 
@@ -163,13 +176,11 @@ def _coordinate_in(x, part, lo, hi):
 
 def _grid_interval(value, coord):
     """[floor(2^Q t), ceil(2^Q t)] containing t = Re or Im of an exact number (adaptive precision)."""
-    scale = 1 << Q_BITS
     for prec in _PRECS:
-        box = enclose(value, prec)
-        lo, hi = box.re if coord == "x" else box.im
-        a, b = lo * scale, hi * scale
-        a_int = a.numerator // a.denominator
-        b_int = -((-b.numerator) // b.denominator)
+        box = _enclosure(value, prec)
+        lo, hi = box["re" if coord == "x" else "im"]
+        a_int = (lo << Q_BITS) // box["scale"]
+        b_int = -((-hi << Q_BITS) // box["scale"])
         if b_int - a_int <= 2:
             return a_int, b_int
     _fail("claim condition_5a: a net entry could not be enclosed at the precision cap")
@@ -383,11 +394,10 @@ def _point_grid(v_box, zeta, prec):
 
 
 def _int_box(x, prec):
-    """Integers (re_lo, re_hi, im_lo, im_hi) in units 2^-prec around the exact x (:func:`enclose`, outward)."""
-    box, s = enclose(x, prec), 1 << prec
-    (rl, rh), (il, ih) = box.re, box.im
-    return ((rl.numerator * s) // rl.denominator, -((-rh.numerator * s) // rh.denominator),
-            (il.numerator * s) // il.denominator, -((-ih.numerator * s) // ih.denominator))
+    """Integers (re_lo, re_hi, im_lo, im_hi) in units 2^-prec around the exact x (outward: floor and
+    ceiling of the integer enclosure of :func:`certify.check.intervals.enclose_ints` divided by D)."""
+    re_lo, re_hi, im_lo, im_hi, D = enclose_ints(x, prec)
+    return re_lo // D, -(-re_hi // D), im_lo // D, -(-im_hi // D)
 
 
 def _point_intervals(r, eig, key, prec=128):

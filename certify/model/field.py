@@ -234,7 +234,7 @@ def field(M):
 class CyclotomicNumber:
     """An exact element of Q(zeta_M); immutable."""
 
-    __slots__ = ("field", "poly")
+    __slots__ = ("field", "poly", "_ints")
 
     def __init__(self, F, poly):
         self.field = F
@@ -385,8 +385,13 @@ class CyclotomicNumber:
         return [Fraction(int(c.p), int(c.q)) for c in self.poly.coeffs()]
 
     def integer_coefficients(self):
-        """(numerators, denominator): self = sum_k numerators[k] zeta_M^k / denominator, as Python ints."""
-        return [int(c) for c in self.poly.numer().coeffs()], int(self.poly.denom())
+        """(numerators, denominator): self = sum_k numerators[k] zeta_M^k / denominator, as Python ints
+        (numerators a tuple; kept once formed, as the element never changes)."""
+        try:
+            return self._ints
+        except AttributeError:
+            self._ints = tuple(int(c) for c in self.poly.numer().coeffs()), int(self.poly.denom())
+            return self._ints
 
     def to_acb(self, prec=128):
         """A ball containing the exact value, computed at working precision prec (bits)."""
