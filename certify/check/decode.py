@@ -76,7 +76,7 @@ from .errors import CheckFailure
 
 __all__ = ["MAX_DIGITS", "MAX_MANTISSA_BITS", "MAX_EXPONENT", "MAX_FIELD", "MAX_LIST",
            "rational", "decimal", "integer", "integers", "index_key", "boolean", "string", "array", "mapping", "dyadic",
-           "ball", "ball_parts", "cball", "exact_coeffs"]
+           "ball", "ball_parts", "cball", "exact_coeffs", "exact_ratios", "ratio"]
 
 MAX_DIGITS = 20_000          # characters of one rational (the archive's largest is under 3,000)
 MAX_MANTISSA_BITS = 1 << 16  # bits of a dyadic mantissa (balls are at most 8,192-bit here)
@@ -110,6 +110,13 @@ def _digits(text):
 
 def rational(text, what):
     """The Fraction written as "p" or "p/q" (decimal digits, q > 0)."""
+    n, d = ratio(text, what)
+    return Fraction(n) if d == 1 else Fraction(n, d)
+
+
+def ratio(text, what):
+    """(p, q), integers with q > 0, of the rational written as "p" or "p/q" (as :func:`rational` reads
+    it, not reduced; q = 1 for "p")."""
     if not isinstance(text, str):
         _bad(what, f"expected a rational 'p/q', found {type(text).__name__}")
     if len(text) > MAX_DIGITS:
@@ -119,11 +126,11 @@ def rational(text, what):
     num, _, den = text.partition("/")
     n = int(num) if len(num) <= _SHORT else _digits(num)
     if not den:
-        return Fraction(n)
+        return n, 1
     d = int(den) if len(den) <= _SHORT else _digits(den)
     if d == 0:
         _bad(what, f"{text[:40]!r} has a zero denominator")
-    return Fraction(n, d)
+    return n, d
 
 
 def decimal(text, what, nonnegative=False):
@@ -252,12 +259,19 @@ def exact_coeffs(obj, what, M=None, max_coeffs=None):
 
     Where ``M`` is given the object form must name that field, with at most ``max_coeffs``
     coefficients (the field's degree: the form reduced mod Phi_M)."""
+    m, pairs = exact_ratios(obj, what, M, max_coeffs)
+    return m, [Fraction(n) if d == 1 else Fraction(n, d) for n, d in pairs]
+
+
+def exact_ratios(obj, what, M=None, max_coeffs=None):
+    """(M, [(p, q)]) of a recorded exact number, validated as :func:`exact_coeffs` (the coefficients
+    as integer pairs, q > 0, from :func:`ratio`)."""
     if isinstance(obj, str):
-        return 1, [rational(obj, what)]
+        return 1, [ratio(obj, what)]
     mapping(obj, what, ("M", "coeffs"))
     m = integer(obj["M"], f"{what} (M)", 1, MAX_FIELD)
     if M is not None and m != M:
         _bad(what, f"an element of Q(zeta_{m}), not in the form reduced in Q(zeta_{M})")
     limit = m if max_coeffs is None else min(m, max_coeffs)
     coeffs = array(obj["coeffs"], f"{what} (coeffs)", max_len=limit)
-    return m, [rational(c, f"{what} (coefficient {k})") for k, c in enumerate(coeffs)]
+    return m, [ratio(c, f"{what} (coefficient {k})") for k, c in enumerate(coeffs)]

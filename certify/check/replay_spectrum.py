@@ -86,7 +86,7 @@ from ..model.numtheory import MILLER_RABIN_LIMIT, is_prime, prime_factors
 from ..model.blocks import fourier_sums
 from ..model.poly import dot, element, poly_deriv, poly_divmod, poly_eval, poly_gcd, poly_mul
 from ..model.topology import POINTS
-from .decode import (array, ball_parts, boolean, decimal, exact_coeffs, index_key, integer, integers, mapping,
+from .decode import (array, ball_parts, boolean, decimal, exact_ratios, index_key, integer, integers, mapping,
                      rational, string)
 from .errors import CheckFailure
 from .intervals import enclose_grid
@@ -132,7 +132,7 @@ def _conj_poly(p):
 
 
 class _Decoder:
-    """Encoded exact numbers as elements of F, validated by :func:`certify.check.decode.exact_coeffs`
+    """Encoded exact numbers as elements of F, validated by :func:`certify.check.decode.exact_ratios`
     (a rational "p/q", or {"M": M, "coeffs": [...]} with M the field's and at most degree-many
     coefficients, as the producer writes); cached by their text (the same values recur)."""
 
@@ -147,8 +147,8 @@ class _Decoder:
         except (KeyError, TypeError):     # TypeError: unhashable coefficients, refused below
             pass
         what = what if k is None else f"{what} {k}"
-        _, coeffs = exact_coeffs(obj, what, M=self.F.M, max_coeffs=self.F.degree)
-        value = self.F(coeffs[0]) if isinstance(obj, str) else self.F.element(coeffs)
+        _, pairs = exact_ratios(obj, what, M=self.F.M, max_coeffs=self.F.degree)
+        value = self.F.element_from_ratios(pairs)
         if key is not None:
             self.cache[key] = value
         return value
@@ -483,9 +483,11 @@ class _Block:
 def _charpoly(A, F):
     """det(x I - A), lowest degree first, exactly: closed forms for n <= 2; else the power sums
     p_k = tr(A^k) and Newton's identities k e_k = sum_{i=1..k} (-1)^(i-1) e_{k-i} p_i (characteristic
-    0), det(x I - A) = sum_k (-1)^k e_k x^(n-k).  The powers A^k are formed on the entries' polynomials
-    in zeta without reduction for k <= RAW_POWERS (reduced modulo Phi_M after each product beyond),
-    each trace reduced once (:func:`certify.model.poly.element`): the same elements as field products.
+    0), det(x I - A) = sum_k (-1)^k e_k x^(n-k).  Only the powers A^a, a <= h = ceil(n/2), are formed;
+    p_k = tr(A^k) for k <= h, and p_k = tr(A^h A^(k-h)) = sum_{i,j} (A^h)_ij (A^(k-h))_ji for k > h.
+    The powers are formed on the entries' polynomials in zeta without reduction for a <= RAW_POWERS
+    (reduced modulo Phi_M after each product beyond), each power sum reduced once
+    (:func:`certify.model.poly.element`): the same elements as field products.
     (Tested against :func:`certify.spectrum.charpoly`.)"""
     n = len(A)
     if n == 1:
@@ -494,13 +496,23 @@ def _charpoly(A, F):
         return [dot(F, ((A[0][0], A[1][1]), (-A[0][1], A[1][0]))), -(A[0][0] + A[1][1]), F.one]
     zero = F.zero.poly                                         # the polynomials in zeta of the entries
     cols = [[(t, A[t][j].poly) for t in range(n) if not A[t][j].is_zero()] for j in range(n)]
-    p, B = [sum((A[i][i] for i in range(n)), F.zero)], [[e.poly for e in row] for row in A]
-    for k in range(2, n):                                      # B = A^k
-        B = [[sum((row[t] * a for t, a in cols[j]), zero) for j in range(n)] for row in B]
-        if k > RAW_POWERS:                                     # keep the degrees bounded: reduce
+    h = (n + 1) // 2
+    powers = [None, [[e.poly for e in row] for row in A]]      # powers[a] = A^a
+    for a in range(2, h + 1):
+        B = [[sum((row[t] * c for t, c in cols[j]), zero) for j in range(n)] for row in powers[-1]]
+        if a > RAW_POWERS:                                     # keep the degrees bounded: reduce
             B = [[element(F, e).poly for e in row] for row in B]
-        p.append(element(F, sum((B[i][i] for i in range(n)), zero)))
-    p.append(element(F, sum((B[i][t] * a for i in range(n) for t, a in cols[i]), zero)))     # tr(A^(n-1) A)
+        powers.append(B)
+    p = [sum((A[i][i] for i in range(n)), F.zero)]
+    for k in range(2, n + 1):
+        if k <= h:
+            raw = sum((powers[k][i][i] for i in range(n)), zero)
+        elif k == h + 1:                                       # tr(A^h A), on the nonzero entries of A
+            raw = sum((powers[h][i][t] * c for i in range(n) for t, c in cols[i]), zero)
+        else:
+            P, Q = powers[h], powers[k - h]
+            raw = sum((P[i][j] * Q[j][i] for i in range(n) for j in range(n)), zero)
+        p.append(element(F, raw))
     e = [F.one]
     for k in range(1, n + 1):
         acc = dot(F, ((e[k - i], p[i - 1] if i % 2 else -p[i - 1]) for i in range(1, k + 1)))

@@ -92,6 +92,11 @@ class CyclotomicField:
         """The element sum_k c_k zeta_M^k from rational coefficients c_0, c_1, ..."""
         return CyclotomicNumber(self, fmpq_poly([_as_fmpq(c) for c in coefficients]) % self.modulus)
 
+    def element_from_ratios(self, pairs):
+        """The element sum_k (p_k / q_k) zeta_M^k from integer pairs (p_k, q_k), q_k != 0: the same element
+        as :meth:`element` of the Fractions p_k / q_k (flint reduces each fraction)."""
+        return CyclotomicNumber(self, fmpq_poly([fmpq(p, q) for p, q in pairs]) % self.modulus)
+
     def zeta(self, k):
         """zeta_M^k for any integer k (exact); kept once formed (:meth:`_keep`)."""
         k %= self.M
@@ -250,17 +255,19 @@ class CyclotomicNumber:
         return NotImplemented
 
     def __add__(self, other):
-        other = self._coerce(other)
-        if other is NotImplemented:
-            return other
+        if type(other) is not CyclotomicNumber or other.field is not self.field:   # (the common case first)
+            other = self._coerce(other)
+            if other is NotImplemented:
+                return other
         return CyclotomicNumber(self.field, self.poly + other.poly)
 
     __radd__ = __add__
 
     def __sub__(self, other):
-        other = self._coerce(other)
-        if other is NotImplemented:
-            return other
+        if type(other) is not CyclotomicNumber or other.field is not self.field:
+            other = self._coerce(other)
+            if other is NotImplemented:
+                return other
         return CyclotomicNumber(self.field, self.poly - other.poly)
 
     def __rsub__(self, other):
@@ -273,9 +280,10 @@ class CyclotomicNumber:
         return CyclotomicNumber(self.field, -self.poly)
 
     def __mul__(self, other):
-        other = self._coerce(other)
-        if other is NotImplemented:
-            return other
+        if type(other) is not CyclotomicNumber or other.field is not self.field:
+            other = self._coerce(other)
+            if other is NotImplemented:
+                return other
         if other.poly.degree() <= 0 or self.poly.degree() <= 0:   # a rational factor: no reduction
             return CyclotomicNumber(self.field, self.poly * other.poly)
         return CyclotomicNumber(self.field, (self.poly * other.poly) % self.field.modulus)
@@ -316,9 +324,10 @@ class CyclotomicNumber:
         return result
 
     def __eq__(self, other):
-        other = self._coerce(other)
-        if other is NotImplemented:
-            return False
+        if type(other) is not CyclotomicNumber or other.field is not self.field:
+            other = self._coerce(other)
+            if other is NotImplemented:
+                return False
         return self.poly == other.poly
 
     def __hash__(self):
