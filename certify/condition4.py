@@ -26,7 +26,6 @@ C < (349 - 27c - c^2)/960; lower end: lambda = -1/4 or a complex pair on |lambda
 
 import math
 from fractions import Fraction
-from pathlib import Path
 
 import flint
 from flint import fmpq, fmpq_poly, fmpz_poly
@@ -482,6 +481,6 @@ def approx_draw_region(content, out, fmt="png"):
         fig.suptitle(f"Condition 4.a: C = 25/64 - sigma (1 + c) keeps |lambda_3..6| < 1/4 for all c in (-1, 1] "
                      f"iff {ends[0]} < sigma < {ends[1]}")
         data = figure_bytes(fig, fmt)
-    Path(out).parent.mkdir(parents=True, exist_ok=True)
-    Path(out).write_bytes(data)
+    from .certificate import write_atomic_bytes
+    write_atomic_bytes(out, data)
     return data
