@@ -18,7 +18,7 @@ import time
 from pathlib import Path
 
 from . import __version__
-from .check.decisions import first_unproven, properties, regularity_skipped, regularity_verdict
+from .check.decisions import properties, regularity_skipped, regularity_verdict, summary_reason
 from .check.envelope import SCHEMA
 from .conditions import Claim, reality_claim, symmetry_claim, table3
 from .encode import exact
@@ -89,10 +89,7 @@ def build_certificate(scheme, N, max_depth=10, max_nets=DEFAULT_MAX_NETS):
     claims = [_claim_json(c) for c in found]
     s, r = spectrum.summary, regularity.summary
     props = properties(results)
-    first = first_unproven(results, N)
-    reason = "" if first is None else f"{first}: " + next(c.reason for c in found if c.name == first)
-    if first == "regularity":            # the routes' own reasons, with their exact details
-        reason += "".join(f" [{c.name}: {c.reason}]" for c in found if c.name in ("condition_5a", "jacobian"))
+    reason = summary_reason(results, {c.name: c.reason for c in found}, N)
     summary = {
         "scheme": scheme.name,
         "N": N,

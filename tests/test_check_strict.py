@@ -82,3 +82,24 @@ def test_condition4_per_nu_at_the_half_turn(tmp_path):
         _claim("4.a")(c)["values"]["per_nu"]["3"] = "holds"
     assert_rejected(fg.write(fg.forge(doc, holds), tmp_path / "b"), "4.a", "per_nu")
     assert verify_file(fg.write(fg.forge(copy.deepcopy(doc), lambda c: None), tmp_path / "ok")).summary is not None
+
+
+def test_summary_is_closed_and_its_reason_is_the_first_unproven_claims(genuine, tmp_path):
+    forged = fg.forge(genuine, _set(["summary", "verified_by"], "a reviewer"))
+    assert_rejected(fg.write(forged, tmp_path / "a"), "summary", "unknown field", "verified_by")
+    forged = fg.forge(genuine, _set(["summary", "reason"], "see the paper"))
+    assert_rejected(fg.write(forged, tmp_path / "b"), "summary", "reason")
+
+
+def test_reason_of_a_negative_certificate_is_replayed(tmp_path):
+    """The divergent Novara-Romani variant (N = 6, not certified): its summary names convergence's
+    reason; a forged reason that blames a cap instead (a reader would raise --max-depth) is rejected."""
+    from certify.cli import main
+    scheme = fg.divergent_scheme(tmp_path)
+    out = tmp_path / "out"
+    assert main(["--scheme", str(scheme), "--N", "6", "--out", str(out)]) == 1
+    doc = fg.load("divergent", 6, out)
+    reason = doc["certificate"]["summary"]["reason"]
+    assert reason.startswith("convergence: ") and verify_file(out / "divergent" / "N006.json").summary is not None
+    forged = fg.forge(doc, _set(["summary", "reason"], "regularity: Condition 5.a not verified within max_depth 10"))
+    assert_rejected(fg.write(forged, tmp_path / "f"), "summary", "reason")

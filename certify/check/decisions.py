@@ -16,7 +16,7 @@ True
 __all__ = ["tri", "convergence_verdict", "c1_spectrum_verdict", "required_eta_indices", "bounded_curvature_verdict",
            "VERDICTS", "TABLE3", "SPECTRAL", "REGULARITY", "REPLAY_ORDER", "condition_names", "required_claims",
            "regularity_hypotheses", "jacobian_hypotheses", "regularity_skipped", "regularity_verdict", "properties", "certified_from", "gating_claims",
-           "first_unproven"]
+           "first_unproven", "summary_reason"]
 
 VERDICTS = (True, False, "not proven", "inconclusive")
 TABLE3 = ("1", "2", "3", "4")
@@ -170,6 +170,19 @@ def gating_claims(N):
 def first_unproven(results, N):
     """The name of the first claim of :func:`gating_claims` whose result is not True, or None."""
     return next((name for name in gating_claims(N) if results.get(name) is not True), None)
+
+
+def summary_reason(results, reasons, N):
+    """The summary's one-line reason: "" when certified, else the first unproven gating claim
+    (:func:`first_unproven`) with its own reason (``reasons``: claim name -> reason), and for
+    ``regularity`` the reasons of both routes' tests (``condition_5a``, ``jacobian``) after it."""
+    first = first_unproven(results, N)
+    if first is None:
+        return ""
+    reason = f"{first}: {reasons[first]}"
+    if first == "regularity":
+        reason += "".join(f" [{name}: {reasons[name]}]" for name in ("condition_5a", "jacobian"))
+    return reason
 
 
 def certified_from(results):

@@ -38,7 +38,7 @@ from pathlib import Path
 from ..model.canonical import canonical_json, content_hash
 from ..model.scheme import MAX_VALENCE, SCHEMES_DIR, SchemeError, load_scheme, scheme_from_data
 from .decisions import (REPLAY_ORDER, condition_names, properties, regularity_skipped, regularity_verdict,
-                        required_claims)
+                        required_claims, summary_reason)
 from .decode import array, integer, mapping, string
 from .envelope import read_envelope
 from .errors import CheckFailure, expect as _expect
@@ -59,6 +59,9 @@ OPTIONS = ("max_depth", "max_nets")
 CONTENT_KEYS = ("N", "claims", "field", "jacobian", "options", "regularity", "schema", "scheme", "spectrum", "summary",
                 "tool", "weights")          # exactly these: no unreplayed datum rides along in a certificate
 CLAIM_KEYS = ("name", "checks", "method", "result", "values", "reason")
+SUMMARY_KEYS = ("N", "bounded_curvature", "bounded_curvature_spectrum", "c1", "c1_spectrum", "certified", "conditions",
+                "convergence", "eta_multiplicity", "max_other_modulus", "reason", "regularity", "scheme", "subdominant",
+                "subdominant_multiplicity", "symmetry")
 MAX_TEXT = 1 << 20            # prose of a claim (checks, method, reason): read by people, never by the checker
 TOOL_VERSIONS = re.compile(r"0\.3\.[0-9]+")    # certify versions whose certificate format this checker reads
 
@@ -347,6 +350,10 @@ def _check_summary(content, r):
     for key in condition_names(N):
         _expect(conditions.get(key) is (results[key] is True), f"summary: condition {key} disagrees with its claim")
     _expect(s.get("symmetry") is (results["symmetry"] is True), "summary: symmetry disagrees with its claim")
+    _expect_keys(s, SUMMARY_KEYS, "summary")
+    reasons = {c["name"]: c["reason"] for c in content["claims"]}
+    _expect(s["reason"] == summary_reason(results, reasons, N),
+            "summary: reason is not the first unproven claim's (decisions.summary_reason)")
     check_spectrum_summary(content, results)
     depth, leaves = r.cache.get("regularity_counts", (0, 0))
     reg = mapping(s.get("regularity"), "summary.regularity")
