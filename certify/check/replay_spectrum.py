@@ -363,7 +363,13 @@ def _coprime(mod, f, g):
 # ------------------------------------------------------------------------ Smith discs (intervals, no flint)
 def _abs2_upper(boxes, x, y, P):
     """An upper bound of |f(x + iy)|^2 for the monic f with coefficient enclosures ``boxes`` (scale
-    2^-P, lowest first) and dyadic x, y: Horner in integers, rounded outward to 2^-P each step."""
+    2^-P, lowest first) and dyadic x, y: Horner in integers, rounded outward to 2^-P each step
+    (:func:`_abs2_upper_int` / 2^(2P))."""
+    return Fraction(_abs2_upper_int(boxes, x, y, P), 1 << (2 * P))
+
+
+def _abs2_upper_int(boxes, x, y, P):
+    """The integer A with |f(x + iy)|^2 <= A 2^(-2P) (:func:`_abs2_upper`)."""
     e = max(x.denominator, y.denominator).bit_length() - 1        # x = X 2^-e, y = Y 2^-e
     X, Y = int(x * (1 << e)), int(y * (1 << e))
     a0 = a1 = 1 << P
@@ -373,13 +379,14 @@ def _abs2_upper(boxes, x, y, P):
         ay, by = sorted((a0 * Y, a1 * Y)), sorted((b0 * Y, b1 * Y))
         a0, a1 = ((ax[0] - by[1]) >> e) + cl, -((by[0] - ax[1]) >> e) + ch
         b0, b1 = ((ay[0] + bx[0]) >> e) + dl, -((-ay[1] - bx[1]) >> e) + dh
-    return Fraction(max(-a0, a1) ** 2 + max(-b0, b1) ** 2, 1 << (2 * P))
-
+    return max(-a0, a1) ** 2 + max(-b0, b1) ** 2
 
 
 def _smith_failure(coeffs, discs, prec):
     """None if the discs [(x, y, rho)] are pairwise disjoint Smith discs of the monic f, else why not.
-    A negative rho is refused (the squares below compare the non-negative quantities only)."""
+    A negative rho is refused (the squares below compare the non-negative quantities only).  The
+    comparisons are exact, in integers: the dyadic centres scaled by a common 2^E, each radius
+    rho = r / s by its numerator and denominator."""
     d = len(coeffs) - 1
     if len(discs) != d:
         return f"{len(discs)} discs recorded for a factor of degree {d}"
@@ -388,22 +395,30 @@ def _smith_failure(coeffs, discs, prec):
     negative = [i for i, disc in enumerate(discs) if disc[2] < 0]
     if negative:
         return f"disc {negative[0]}: negative radius {discs[negative[0]][2]}"
-    dist2 = [[(xi - xj) ** 2 + (yi - yj) ** 2 for xj, yj, _ in discs] for xi, yi, _ in discs]
+    E = max((t.denominator for disc in discs for t in disc[:2]), default=1).bit_length() - 1
+    pts = [(int(x * (1 << E)), int(y * (1 << E))) for x, y, _ in discs]          # centre = (X, Y) 2^-E
+    rho = [Fraction(disc[2]) for disc in discs]
+    dist2 = [[(xi - xj) ** 2 + (yi - yj) ** 2 for xj, yj in pts] for xi, yi in pts]   # |z_i - z_j|^2 4^E
     for i in range(d):
         for j in range(i + 1, d):
-            if not (discs[i][2] + discs[j][2]) ** 2 < dist2[i][j]:
+            r = rho[i] + rho[j]                # (rho_i + rho_j)^2 < |z_i - z_j|^2
+            if not (r.numerator ** 2) << (2 * E) < dist2[i][j] * r.denominator ** 2:
                 return f"discs {i} and {j} are not disjoint"
+    dens = []
+    for i in range(d):
+        den = 1
+        for j in range(d):
+            if j != i:
+                den *= dist2[i][j]
+        dens.append(den)                       # prod_{j != i} |z_i - z_j|^2 4^(E (d-1))
     todo, P = list(range(d)), min(max(int(prec or 64), 64) + 64, MAX_PREC)
     while todo and P <= MAX_PREC:
         boxes = [enclose_grid(c, P) for c in coeffs]
         still = []
-        for i in todo:
-            den = Fraction(1)
-            for j in range(d):
-                if j != i:
-                    den *= dist2[i][j]
-            x, y, rho = discs[i]
-            if not d * d * _abs2_upper(boxes, x, y, P) <= rho * rho * den:
+        for i in todo:                         # d^2 |f(z_i)|^2 <= rho_i^2 prod_{j != i} |z_i - z_j|^2
+            x, y, _ = discs[i]
+            lhs = (d * d * _abs2_upper_int(boxes, x, y, P) * rho[i].denominator ** 2) << (2 * E * (d - 1))
+            if not lhs <= (rho[i].numerator ** 2 * dens[i]) << (2 * P):
                 still.append(i)
         todo, P = still, 2 * P
     return f"disc {todo[0]}: Smith's radius exceeds the recorded radius" if todo else None
@@ -821,8 +836,8 @@ def _convergence(r, items, structure):
     """(result, eigenvalues 1 as [nu, m], rows of S-hat_0 not summing to 1)."""
     one = [[nu, m] for nu, key, kind, obj, m in items if _exact_is(kind, obj, ONE)]
     lt1 = [_lt(kind, obj, ONE, "convergence") for nu, key, kind, obj, m in items if not _exact_is(kind, obj, ONE)]
-    bad_rows = [i for i, row in enumerate(r.block(0).rows)
-                if sum((x for x in row if not x.is_zero()), r.F.zero) != 1]
+    zero, unit = r.F.zero.poly, r.F.one.poly                 # reduced forms: their sum is reduced
+    bad_rows = [i for i, row in enumerate(r.block(0).rows) if sum((x.poly for x in row), zero) != unit]
     conv = (False if one != [[0, 1]] or False in lt1 or bad_rows else
             "inconclusive" if None in lt1 or not structure else True)
     return conv, one, bad_rows
