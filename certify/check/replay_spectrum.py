@@ -510,11 +510,18 @@ def _charpoly(A, F):
     if n == 2:
         return [dot(F, ((A[0][0], A[1][1]), (-A[0][1], A[1][0]))), -(A[0][0] + A[1][1]), F.one]
     zero = F.zero.poly                                         # the polynomials in zeta of the entries
-    cols = [[(t, A[t][j].poly) for t in range(n) if not A[t][j].is_zero()] for j in range(n)]
+    rows = [[(t, x.poly) for t, x in enumerate(row) if not x.is_zero()] for row in A]     # nonzero entries
     h = (n + 1) // 2
-    powers = [None, [[e.poly for e in row] for row in A]]      # powers[a] = A^a
+    powers = [None, [[x.poly for x in row] for row in A]]      # powers[a] = A^a
     for a in range(2, h + 1):
-        B = [[sum((row[t] * c for t, c in cols[j]), zero) for j in range(n)] for row in powers[-1]]
+        B = []
+        for row in powers[-1]:                                 # (A^(a-1) A)_i = sum_t (A^(a-1))_it A_t
+            acc = [zero] * n
+            for t, x in enumerate(row):
+                if not x.is_zero():
+                    for j, y in rows[t]:
+                        acc[j] = acc[j] + x * y
+            B.append(acc)
         if a > RAW_POWERS:                                     # keep the degrees bounded: reduce
             B = [[element(F, e).poly for e in row] for row in B]
         powers.append(B)
@@ -522,11 +529,10 @@ def _charpoly(A, F):
     for k in range(2, n + 1):
         if k <= h:
             raw = sum((powers[k][i][i] for i in range(n)), zero)
-        elif k == h + 1:                                       # tr(A^h A), on the nonzero entries of A
-            raw = sum((powers[h][i][t] * c for i in range(n) for t, c in cols[i]), zero)
-        else:
+        else:                                                  # tr(A^h A^(k-h)) = sum_ij (A^h)_ij (A^(k-h))_ji
             P, Q = powers[h], powers[k - h]
-            raw = sum((P[i][j] * Q[j][i] for i in range(n) for j in range(n)), zero)
+            raw = sum((x * Q[j][i] for i in range(n) for j, x in enumerate(P[i])
+                       if not x.is_zero() and not Q[j][i].is_zero()), zero)
         p.append(element(F, raw))
     e = [F.one]
     for k in range(1, n + 1):
