@@ -7,6 +7,7 @@
     certify check --scheme FILE_OR_NAME --N ... --against DIR [--max-depth D] [--max-nets M] [--json]
     certify report DIR [--format md|tex|csv|json|html] [-o FILE]
     certify plot CERTIFICATE_OR_DIR --kind charmap|spectrum|quadtree|trends -o FILE
+    certify threshold [-o FILE] [--verify FILE] [--figure FILE]
     certify --version
 
 Exit codes: 0 every requested valence certified (every certificate verified; nothing regressed),
@@ -466,7 +467,7 @@ MAX_NETS_HELP = (f"Condition 5.a's budget of nets per subdivision level, all 24 
 def _parser():
     p = argparse.ArgumentParser(prog="certify", description=(
         "Prove Table 3, the spectrum and Condition 5.a of Novara-Romani (CAGD 2015) for a scheme, and write "
-        "one certificate per valence. Subcommands: verify, diff, check, report, plot, frontier "
+        "one certificate per valence. Subcommands: verify, diff, check, report, plot, frontier, threshold "
         "(certify SUBCOMMAND -h)."))
     p.add_argument("--version", action="version", version=f"certify {__version__}")
     p.add_argument("--scheme", required=True, help="a name in schemes/ (or 'all') or a path to a scheme file")
@@ -538,6 +539,9 @@ def _dispatch(argv):
     if argv and argv[0] == "report":
         from .report import report_main
         return report_main(argv[1:])
+    if argv and argv[0] == "threshold":
+        from .threshold_cli import threshold_main
+        return threshold_main(argv[1:])
     if argv and argv[0] == "frontier":
         from .frontier import frontier_main
         signal.signal(signal.SIGTERM, _terminate)

@@ -4,6 +4,8 @@ per-valence admissible C-intervals against the shipped schemes, and the checker'
 
 import copy
 import json
+import subprocess
+import sys
 from fractions import Fraction
 from pathlib import Path
 
@@ -469,3 +471,25 @@ def test_sigma_form_per_nu():
             assert (lo, hi) == (SIGMA_LOWER, SIGMA_UPPER)
         a, b, g = e["D3_quadratic"][::-1]
         assert len(e["D3_quadratic"]) == 3 and a == Fraction(-289, 4)
+
+
+def test_certify_verify_replays_the_threshold_certificate_in_a_folder_run(tmp_path):
+    """`certify verify DIR` replays threshold.json beside the valence certificates (one OK line naming the exact
+    interval); a forged one in a folder is one FAIL line and the other files are still verified."""
+    import shutil
+    from certify.cli import main as cli_main
+    root = Path(__file__).resolve().parent.parent / "certificates"
+    folder = tmp_path / "archive"
+    shutil.copytree(root / "condition4", folder / "condition4")
+    shutil.copytree(root / "deng-ma", folder / "deng-ma", ignore=lambda d, names: [n for n in names if n != "N005.json"])
+    r = subprocess.run([sys.executable, "-m", "certify.cli", "verify", str(folder)], capture_output=True, text=True)
+    assert r.returncode == 0 and "2 of 2 certificates verified" in r.stdout, r.stdout + r.stderr
+    assert "OK   condition4 threshold" in r.stdout and "sigma in (9/320, 19/48)" in r.stdout
+    doc = json.loads((folder / "condition4" / "threshold.json").read_text())
+    text = json.dumps(doc).replace('"9/320"', '"9/330"', 1)
+    assert text != json.dumps(doc)
+    (folder / "condition4" / "threshold.json").write_text(text)
+    r = subprocess.run([sys.executable, "-m", "certify.cli", "verify", str(folder)], capture_output=True, text=True)
+    assert r.returncode == 1 and "1 of 2 certificates verified" in r.stdout and "Traceback" not in r.stderr
+    assert "FAIL condition4 threshold" in r.stdout and "OK   deng-ma N=5" in r.stdout
+    assert cli_main(["threshold", "--verify", str(root / "condition4" / "threshold.json")]) == 0

@@ -48,6 +48,7 @@ from .replay import Replay, decode_element
 from .replay_jacobian import REPLAY_JACOBIAN
 from .replay_regularity import MAX_TREE_DEPTH, REPLAY_REGULARITY
 from .replay_spectrum import REPLAY_SPECTRUM, check_spectrum_summary
+from .replay_threshold import verify_threshold_file
 
 __all__ = ["verify_file", "try_verify", "collect", "verify_paths", "VerifyResult", "CheckFailure", "MAX_N",
            "MAX_DEPTH_OPTION", "MAX_NETS_OPTION"]
@@ -382,6 +383,8 @@ def try_verify(path, schemes_dir=None, log=None, scheme_file=None, strict=False)
 def _verify_one(task):
     """(ok, lines) for one file: the result line first, then (verbose) one line per claim."""
     path, schemes_dir, verbose, scheme_file, strict = task
+    if Path(path).name == THRESHOLD_FILE:
+        return _verify_threshold_one(path)
     lines = []
     res, why = try_verify(path, schemes_dir, lines.append if verbose else None, scheme_file, strict)
     if res is None:
@@ -389,6 +392,19 @@ def _verify_one(task):
     s = res.summary
     status = "certified" if s["certified"] is True else "replayed, NOT certified: " + str(s.get("reason", ""))
     return True, [f"OK   {res.scheme} N={res.N} {path}: {status} [scheme file: {res.scheme_file}]"] + lines
+
+
+def _verify_threshold_one(path):
+    """(ok, [line]) for the threshold certificate, fail closed like :func:`try_verify`."""
+    try:
+        line = verify_threshold_file(path).line()
+        return True, [f"OK   condition4 threshold {path}: {line.removeprefix('OK ')}"]
+    except CheckFailure as exc:
+        return False, [f"FAIL condition4 threshold {path}: {exc}"]
+    except KeyboardInterrupt:
+        raise
+    except BaseException as exc:
+        return False, [f"FAIL condition4 threshold {path}: checker error ({type(exc).__name__}: {str(exc)[:120]})"]
 
 
 def _who(path):
@@ -405,11 +421,15 @@ def _size(path):
         return 0
 
 
+THRESHOLD_FILE = "threshold.json"   # the Condition 4.a threshold certificate (certify.check.replay_threshold)
+
+
 def collect(paths):
-    """The certificate files named by paths: files as given, folders searched for NXXX.json."""
+    """The certificate files named by paths: files as given, folders searched for NXXX.json and for the
+    threshold certificate (``threshold.json``)."""
     files = []
     for p in map(Path, paths):
-        files += sorted(p.rglob("N*.json")) if p.is_dir() else [p]
+        files += sorted(list(p.rglob("N*.json")) + list(p.rglob(THRESHOLD_FILE))) if p.is_dir() else [p]
     return files
 
 
