@@ -67,6 +67,8 @@ from functools import lru_cache
 
 from .numtheory import lcm, sqrt_conductor
 
+_ZERO, _ONE = Fraction(0), Fraction(1)
+
 __all__ = ["ExpressionError", "Meter", "parse", "evaluate", "evaluate_rational", "conductor", "real_by_construction",
            "MAX_EXPRESSION_CHARS", "MAX_LITERAL_DIGITS", "MAX_NESTING", "MAX_DEPTH", "MAX_EXPONENT", "MAX_BITS",
            "MAX_CONDUCTOR", "MAX_WORK_PER_WEIGHT", "NODE_WORK"]
@@ -430,12 +432,14 @@ class _Walk:
         return _rational_power(a, _exponent(b))
 
     def linear_pi(self, node):
-        """node as a + b*pi with rational a, b (arguments of cos and sin)."""
+        """node as a + b*pi with rational a, b (arguments of cos and sin).  A sum or product with a
+        zero part is not formed (every part returned is already within MAX_BITS, so the result and
+        the errors are those of the full formulas)."""
         tag = node[0]
         if tag == "pi":
-            return Fraction(0), Fraction(1)
+            return _ZERO, _ONE
         if tag in ("num", "var") or tag == "call" or tag == "pow":
-            return self.rational(node), Fraction(0)
+            return self.rational(node), _ZERO
         self.meter.charge(NODE_WORK)
         if tag == "neg":
             a, b = self.linear_pi(node[1])
@@ -443,18 +447,19 @@ class _Walk:
         a1, b1 = self.linear_pi(node[1])
         a2, b2 = self.linear_pi(node[2])
         if tag == "add":
-            return _bounded(a1 + a2), _bounded(b1 + b2)
+            return _bounded(a1 + a2), (b2 if not b1 else b1 if not b2 else _bounded(b1 + b2))
         if tag == "sub":
-            return _bounded(a1 - a2), _bounded(b1 - b2)
+            return _bounded(a1 - a2), (-b2 if not b1 else b1 if not b2 else _bounded(b1 - b2))
         if tag == "mul":
             if b1 and b2:
                 raise ExpressionError("pi*pi is not allowed in an angle")
-            return _bounded(a1 * a2), _bounded(a1 * b2 + b1 * a2)
+            a = _bounded(a1 * a2)
+            return a, (_ZERO if not (b1 or b2) else _bounded(a1 * b2) if b2 else _bounded(b1 * a2))
         if b2:
             raise ExpressionError("division by pi is not allowed in an angle")
         if a2 == 0:
             raise ExpressionError("division by zero")
-        return _bounded(a1 / a2), _bounded(b1 / a2)
+        return _bounded(a1 / a2), (_bounded(b1 / a2) if b1 else _ZERO)
 
     def turns(self, node):
         """The argument of cos/sin as a rational number of turns (angle = 2 pi * turns)."""
