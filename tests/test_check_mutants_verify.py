@@ -131,3 +131,24 @@ def test_fail_line_names_scheme_and_valence_from_the_file_name(tmp_path, folder,
     assert verify_paths([str(path)], out=out) == 1
     first = out.getvalue().splitlines()[0]
     assert first.startswith(f"FAIL {who}{path}: "), first
+
+
+# ------------------------------------------------------------------ the process pool (certify/check/pool.py)
+
+def _sigterm_is_default(_):
+    import signal
+    return signal.getsignal(signal.SIGTERM) == signal.SIG_DFL
+
+
+def test_pool_workers_die_on_sigterm():
+    """A worker of the checker's pool has the default SIGTERM action even when its parent installed a handler,
+    so a pool that stops its workers is not left with a worker unwinding under a queue lock (pool mutants
+    process_pool 2, 4: no initializer; _default_sigterm 1-4: the initializer fails, no worker starts)."""
+    import signal
+    from certify.check.pool import process_pool
+    previous = signal.signal(signal.SIGTERM, lambda *args: None)
+    try:
+        with process_pool(2) as pool:
+            assert pool.map_async(_sigterm_is_default, range(4)).get(timeout=30) == [True] * 4
+    finally:
+        signal.signal(signal.SIGTERM, previous)
