@@ -154,12 +154,13 @@ def _coordinate_in(x, part, lo, hi):
     reached, must lie inside [lo, hi].
     """
     if lo == hi:
-        d = x - x.conj()
-        if part == "re" and x + x.conj() != 2 * lo:
+        c = x.conj()
+        if part == "re":
+            return x + c == 2 * lo
+        d = x - c
+        if d != 0 if lo == 0 else d * d != -4 * lo * lo:
             return False
-        if part == "im" and (d != 0 if lo == 0 else d * d != -4 * lo * lo):
-            return False
-        if part == "re" or lo == 0:
+        if lo == 0:
             return True
     for prec in _PRECS:
         box = _enclosure(x, prec)

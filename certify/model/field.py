@@ -239,7 +239,7 @@ def field(M):
 class CyclotomicNumber:
     """An exact element of Q(zeta_M); immutable."""
 
-    __slots__ = ("field", "poly", "_ints")
+    __slots__ = ("field", "poly", "_ints", "_conj")
 
     def __init__(self, F, poly):
         self.field = F
@@ -344,12 +344,18 @@ class CyclotomicNumber:
 
         For x = sum_{k<=d} c_k zeta^k: conj(x) = zeta^-d * sum_k c_k zeta^(d-k) = zeta^(M-d) * rev(x)(zeta).
         """
+        try:
+            return self._conj
+        except AttributeError:
+            pass
         p = self.poly
         d = p.degree()
         if d <= 0:
             return self
         reverse = fmpq_poly(p.numer().coeffs()[::-1], p.denom())
-        return CyclotomicNumber(self.field, reverse.left_shift(self.field.M - d) % self.field.modulus)
+        out = CyclotomicNumber(self.field, reverse.left_shift(self.field.M - d) % self.field.modulus)
+        self._conj = out                           # kept: the element never changes (no cycle back)
+        return out
 
     def is_real(self):
         return self.conj() == self
