@@ -190,3 +190,69 @@ def test_grid_fails_closed_at_the_precision_cap(monkeypatch):
     with pytest.raises(CheckFailure) as info:
         R._grid(None)
     assert str(info.value) == "claim jacobian: a net entry could not be enclosed at the precision cap"
+
+
+# ------------------------------------------------------------------ the verdict and the counts behind it
+
+def test_verdict_needs_the_cone_condition():
+    """Theorem 2 needs (C): without it the result is "inconclusive" even with every leaf proven; a leaf 'n'
+    is False whatever else holds (jacobian_verdict mutant 2: 'undecided or (edge_undecided and not cone)')."""
+    table = {(0, 0, 0, True): True, (0, 0, 0, False): "inconclusive", (0, 1, 0, True): "inconclusive",
+             (0, 0, 1, True): "inconclusive", (0, 1, 1, False): "inconclusive", (1, 0, 0, True): False,
+             (2, 3, 1, False): False}
+    for args, result in table.items():
+        assert R.jacobian_verdict(*args) == result, args
+
+
+def _undecided_patch(data):
+    data["patches"][4].update(tree="1xxxx", undecided=4)
+
+
+def _undecided_edge(data):
+    data["winding"]["edges"][0].update(tree="x", undecided=1)
+    data["winding"]["winding_number"] = None
+
+
+def _claim(**values):
+    def edit(claim):
+        claim["values"].update(values)
+    return edit
+
+
+def test_undecided_leaves_make_the_claim_inconclusive(genuine):
+    """An 'x' leaf (a cap) on a patch or on an edge leaves the claim "inconclusive" (replay_jacobian mutants 204,
+    205: the undecided counts not passed to the verdict)."""
+    w, (claim, content) = genuine[0], copy.deepcopy(genuine[1:])
+    _undecided_patch(content["jacobian"])
+    _claim(undecided_leaves=4)(claim)
+    assert R.replay_jacobian(Replay(content, w), claim) == "inconclusive"
+    w, (claim, content) = genuine[0], copy.deepcopy(genuine[1:])
+    _undecided_edge(content["jacobian"])
+    _claim(winding_number="not proven")(claim)
+    assert R.replay_jacobian(Replay(content, w), claim) == "inconclusive"
+
+
+def test_forged_winding_number_and_values_are_rejected_by_name(genuine):
+    """replay_jacobian mutants 137 (the replayed winding number in the message), 192-195 (both values quoted in
+    160 characters)."""
+    def forged_winding(data):
+        _undecided_edge(data)
+        data["winding"]["winding_number"] = 1
+    assert _message(genuine, forged_winding) == (
+        "claim jacobian: winding winding_number: recorded 1, replay gives None")
+    from certify.model.canonical import canonical_json
+    recorded = dict(genuine[1]["values"], leaves=19)
+    text, replayed = canonical_json(recorded), canonical_json(genuine[1]["values"])
+    assert len(text) > 161 and len(replayed) > 161
+    assert _message(genuine, claim_edit=_claim(leaves=19)) == (
+        f"claim jacobian: recorded values {text[:160]} are not the replayed ones {replayed[:160]}")
+
+
+@pytest.mark.parametrize("key, value, expected", [
+    ("P", 0, "claim jacobian: P: 0 is outside 1..64"),                      # mutant 45
+    ("P", 65, "claim jacobian: P: 65 is outside 1..64"),                    # 46, 50
+    ("max_depth_option", -1, "claim jacobian: max_depth_option: -1 is outside 0..64"),    # 56, 57
+    ("max_depth_option", 65, "claim jacobian: max_depth_option: 65 is outside 0..64"),    # 56, 58, 62
+])
+def test_options_of_the_record_are_range_checked(genuine, key, value, expected):
+    assert _message(genuine, _setter(key, value)) == expected
