@@ -152,3 +152,21 @@ def test_pool_workers_die_on_sigterm():
             assert pool.map_async(_sigterm_is_default, range(4)).get(timeout=30) == [True] * 4
     finally:
         signal.signal(signal.SIGTERM, previous)
+
+
+# ------------------------------------------------------------------ result lines (_verify_one)
+
+def test_ok_line_of_a_certificate_that_is_not_certified(tmp_path):
+    """An honest negative certificate (the divergent N = 6 variant) verifies and its OK line says it is not
+    certified, with the recorded reason (mutants 30, 33, 34); without -v nothing but the result lines is
+    printed (15); --scheme FILE reaches the note (7)."""
+    scheme = fg.divergent_scheme(tmp_path)
+    assert main(["--scheme", str(scheme), "--N", "6", "--out", str(tmp_path / "out")]) == 1
+    path = tmp_path / "out" / "divergent" / "N006.json"
+    reason = json.loads(path.read_text())["certificate"]["summary"]["reason"]
+    assert reason
+    out = io.StringIO()
+    assert verify_paths([str(path)], out=out, scheme_file=scheme) == 0
+    assert out.getvalue().splitlines() == [
+        f"OK   divergent N=6 {path}: replayed, NOT certified: {reason} [scheme file: matches]",
+        "1 of 1 certificates verified"]
