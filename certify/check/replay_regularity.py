@@ -250,26 +250,24 @@ def net_passes(lo, hi):
         l3.append(L3)
         h2.append(H2)
         h3.append(H3)
-    D_lo, D_hi, d_lo, d_hi = [], [], [], []
+    # per m = 0..4, with S = c_hi[m+1] + c_hi[m], T = c_lo[m+1] + c_lo[m]: P = 4 delta - (S, T) (the margin of
+    # (i); lower, upper end) and Q = 4 Delta + (T, S); (ii) at m is P[m+1] / Q[m], (iii) at m is Q[m+1] / P[m]
+    P_lo, P_hi, Q_lo, Q_hi = [], [], [], []
     for m in range(5):
         a2, a3 = l2[m + 1] - h2[m], l3[m + 1] - h3[m]      # lower bounds of the differences
         b2, b3 = h2[m + 1] - l2[m], h3[m + 1] - l3[m]      # upper bounds
-        low, high = (a2, a3) if a2 < a3 else (a3, a2)
-        if not (c_hi[m + 1] + c_hi[m] < 4 * low and low > 0):          # (i), and delta_lo > 0
+        low, high = (a2, a3) if a2 < a3 else (a3, a2)      # delta_lo, Delta_lo
+        S = c_hi[m + 1] + c_hi[m]
+        if not (S < 4 * low and low > 0):                  # (i), and delta_lo > 0
             return False
-        D_lo.append(high)
-        d_lo.append(low)
-        low, high = (b2, b3) if b2 < b3 else (b3, b2)
-        D_hi.append(high)
-        d_hi.append(low)
-    for m in range(4):
-        s1, s2 = c_hi[m + 1] + c_hi[m], c_hi[m + 2] + c_hi[m + 1]
-        t1, t2 = c_lo[m + 1] + c_lo[m], c_lo[m + 2] + c_lo[m + 1]
-        num2_lo, num2_hi = 4 * d_lo[m + 1] - s2, 4 * d_hi[m + 1] - t2                  # (ii)
-        den2_lo, den2_hi = 4 * D_lo[m] + t1, 4 * D_hi[m] + s1
-        num3_lo, num3_hi = 4 * D_lo[m + 1] + t2, 4 * D_hi[m + 1] + s2                  # (iii)
-        den3_lo, den3_hi = 4 * d_lo[m] - s1, 4 * d_hi[m] - t1
-        for a, b in ((den2_hi, num2_lo), (num2_hi, den2_lo), (den3_hi, num3_lo), (num3_hi, den3_lo)):
+        T = c_lo[m + 1] + c_lo[m]
+        low_b, high_b = (b2, b3) if b2 < b3 else (b3, b2)  # delta_hi, Delta_hi
+        P_lo.append(4 * low - S)
+        P_hi.append(4 * low_b - T)
+        Q_lo.append(4 * high + T)
+        Q_hi.append(4 * high_b + S)
+    for m in range(4):                   # 1/K <= (ii) <= K and 1/K <= (iii) <= K at the worst ends
+        for a, b in ((Q_hi[m], P_lo[m + 1]), (P_hi[m + 1], Q_lo[m]), (P_hi[m], Q_lo[m + 1]), (Q_hi[m + 1], P_lo[m])):
             d = a - 3 * b                                              # a <= K b, as _le_K
             if d > 0 and d * d > 8 * b * b:
                 return False
