@@ -38,6 +38,7 @@ informational and not read.
 import hashlib
 import struct
 from fractions import Fraction
+from functools import partial
 
 from ..model.canonical import canonical_json
 from ..model.linalg import half_eigenvector
@@ -110,15 +111,16 @@ def replay_eigenvector(r, claim):
     if len(recorded) != N_POINTS:
         _fail("claim eigenvector: recorded eigenvector does not have 42 entries")
     for i, (x, obj) in enumerate(zip(eig.values, recorded), start=1):
-        if not _ball_contains(x, cball(obj, f"claim eigenvector: ball of v_{i}")):
+        if not _ball_contains(x, cball(obj, f"claim eigenvector: ball of v_{i}"), partial(_eigen_ints, r, i)):
             _fail(f"claim eigenvector: recorded ball of v_{i} does not contain the exact eigenvector")
     return True
 
 
-def _ball_contains(x, bounds):
+def _ball_contains(x, bounds, ints=None):
     """The exact complex number x lies in the rectangle ((re_lo, re_hi), (im_lo, im_hi)): a part that
     is a point interval exactly (:func:`_coordinate_in`), the others by one enclosure of x per
-    precision (:func:`_enclosure`), sharpened until both fit (or the cap)."""
+    precision (:func:`_enclosure`; ``ints(prec)``, if given, is :func:`enclose_ints` of x, kept),
+    sharpened until both fit (or the cap)."""
     parts = [(lo, hi, part) for (lo, hi), part in zip(bounds, ("re", "im"))]
     if not all(_coordinate_in(x, part, lo, hi) for lo, hi, part in parts if lo == hi):
         return False
@@ -126,15 +128,15 @@ def _ball_contains(x, bounds):
     for prec in _PRECS:
         if not todo:
             return True
-        box = _enclosure(x, prec)
+        box = _enclosure(x, prec, ints)
         todo = [(lo, hi, part) for lo, hi, part in todo if not _within(lo, hi, box[part], box["scale"])]
     return not todo
 
 
-def _enclosure(x, prec):
+def _enclosure(x, prec, ints=None):
     """{"re": (a, b), "im": (c, d), "scale": S}: x in [a, b] / S + i [c, d] / S, integers, S > 0
-    (:func:`certify.check.intervals.enclose_ints`, S = D 2^prec)."""
-    re_lo, re_hi, im_lo, im_hi, D = enclose_ints(x, prec)
+    (:func:`certify.check.intervals.enclose_ints`, or ``ints(prec)``, the same tuple kept; S = D 2^prec)."""
+    re_lo, re_hi, im_lo, im_hi, D = enclose_ints(x, prec) if ints is None else ints(prec)
     return {"re": (re_lo, re_hi), "im": (im_lo, im_hi), "scale": D << prec}
 
 
@@ -392,11 +394,20 @@ def _point_grid(v_box, zeta, prec):
     return re, im
 
 
-def _int_box(x, prec):
-    """Integers (re_lo, re_hi, im_lo, im_hi) in units 2^-prec around the exact x (outward: floor and
-    ceiling of the integer enclosure of :func:`certify.check.intervals.enclose_ints` divided by D)."""
-    re_lo, re_hi, im_lo, im_hi, D = enclose_ints(x, prec)
+def _int_box(ints):
+    """Integers (re_lo, re_hi, im_lo, im_hi) in units 2^-prec around the exact x of ``ints`` =
+    :func:`certify.check.intervals.enclose_ints` (x, prec) (outward: floor and ceiling of its ends divided by D)."""
+    re_lo, re_hi, im_lo, im_hi, D = ints
     return re_lo // D, -(-re_hi // D), im_lo // D, -(-im_hi // D)
+
+
+def _eigen_ints(r, i, prec):
+    """:func:`certify.check.intervals.enclose_ints` of the exact eigenvector entry v_i at prec bits, formed
+    once per certificate (the eigenvector's balls and the nets of Condition 5.a use the same ones)."""
+    cache = r.cache.setdefault("eigenvector_enclosures", {})
+    if (i, prec) not in cache:
+        cache[(i, prec)] = enclose_ints(_eigenvector(r).values[i - 1], prec)
+    return cache[(i, prec)]
 
 
 def _point_intervals(r, eig, key, prec=128):
@@ -406,7 +417,7 @@ def _point_intervals(r, eig, key, prec=128):
     if idx == 0 or eig.values[idx - 1].is_zero():
         return {"x": (0, 0), "y": (0, 0)}
     F = r.F
-    re, im = _point_grid(_int_box(eig.values[idx - 1], prec), zeta_grid(F.M // r.N * k % F.M, F.M, prec), prec)
+    re, im = _point_grid(_int_box(_eigen_ints(r, idx, prec)), zeta_grid(F.M // r.N * k % F.M, F.M, prec), prec)
     if re[1] - re[0] <= 2 and im[1] - im[0] <= 2:
         return {"x": re, "y": im}
     exact = F.zeta(F.M // r.N * k) * eig.values[idx - 1]
