@@ -78,6 +78,7 @@ dominance proves the choice.  A mismatch raises :class:`certify.check.replay.Che
 """
 
 from fractions import Fraction
+from functools import lru_cache
 from math import isqrt
 from types import SimpleNamespace
 
@@ -113,7 +114,13 @@ def _expect(ok, name, message):
 
 
 def _label(indices):
-    return _NAMED.get(tuple(indices)) or "{" + ", ".join(
+    return _label_of(tuple(indices))
+
+
+@lru_cache(maxsize=1 << 12)
+def _label_of(indices):
+    """The label of a piece (a tuple of indices 0..42; the same few recur in every block)."""
+    return _NAMED.get(indices) or "{" + ", ".join(
         "centre" if i == 0 else "({},{})".format(*POINTS[i - 1]) for i in indices) + "}"
 
 
@@ -428,35 +435,41 @@ def _smith_failure(coeffs, discs, prec):
 class _Root:
     """An exact eigenvalue of a block: value, its rational value (or None), multiplicity, by piece."""
 
-    def __init__(self, value, mult, by_piece):
+    def __init__(self, value, mult, by_piece, memo=None):
         self.value, self.mult, self.by_piece = value, mult, by_piece
         self.q = value.to_fraction() if value.is_rational() else None
         self.abs = abs(self.q) if self.q is not None else None
+        self.memo = {} if memo is None else memo      # t -> cmp_modulus (shared with the conjugate: same |v|^2)
 
     def conjugate(self):
-        return _Root(self.value.conj(), self.mult, self.by_piece)
+        return _Root(self.value.conj(), self.mult, self.by_piece, self.memo)
 
     def cmp_modulus(self, t, name):
-        """The sign of |v| - t (t rational), exactly (|v|^2 - t^2 only for t >= 0)."""
+        """The sign of |v| - t (t rational), exactly (|v|^2 - t^2 only for t >= 0; the sign of that exact
+        element, the same for v and its conjugate, is kept)."""
         if t < 0:
             return 1
         if self.q is not None:
             return (self.abs > t) - (self.abs < t)
-        return _sign(self.value * self.value.conj() - t * t, name)
+        if t not in self.memo:
+            self.memo[t] = _sign(self.value * self.value.conj() - t * t, name)
+        return self.memo[t]
 
 
 class _Factor:
-    def __init__(self, coeffs, mult, discs, real, cc=None):
+    def __init__(self, coeffs, mult, discs, real, cc=None, memo=None):
         self.coeffs, self.mult, self.discs, self.real = coeffs, mult, discs, real
         self.cc = cc or [x * x + y * y for x, y, _ in discs]         # |centre|^2
         self.ok = bool(discs)
+        self.memo = {} if memo is None else memo      # modulus comparisons of the discs (:func:`_disc_cmp`)
 
     @property
     def degree(self):
         return len(self.coeffs) - 1
 
     def conjugate(self):
-        return _Factor(_conj_poly(self.coeffs), self.mult, [(x, -y, r) for x, y, r in self.discs], self.real, self.cc)
+        return _Factor(_conj_poly(self.coeffs), self.mult, [(x, -y, r) for x, y, r in self.discs], self.real, self.cc,
+                       self.memo)
 
     def is_real_root(self, i):
         """True (real coefficients and a real centre: the disc holds one root and its conjugate),
@@ -755,8 +768,25 @@ def _lt(kind, obj, t, name):
     f, i = obj
     if not f.ok:
         return None
+    return _disc_cmp(f, i, "lt", t)
+
+
+def _disc_cmp(f, i, op, t):
+    """For disc i of f (radius r, |centre|^2 cc) and a rational t, exactly: "lt": |x| < t on the whole disc
+    (True), |x| >= t on it (False), else None; "le": |x| <= t on it; "ge": |x| >= t on it.  Kept per
+    (i, op, t): the conjugate factor has the same r and cc, and shares the memo."""
+    key = (i, op, t)
+    if key in f.memo:
+        return f.memo[key]
     r, cc = f.discs[i][2], f.cc[i]
-    return True if r < t and cc < (t - r) ** 2 else (False if cc >= (t + r) ** 2 else None)
+    if op == "lt":
+        out = True if r < t and cc < (t - r) ** 2 else (False if cc >= (t + r) ** 2 else None)
+    elif op == "le":
+        out = t >= r and (t - r) ** 2 >= cc
+    else:
+        out = cc >= (t + r) ** 2
+    f.memo[key] = out
+    return out
 
 
 def _lt_lambda(kind, obj, lam, name):
@@ -775,7 +805,7 @@ def _covered(kind, obj, bound, name):
     f, i = obj
     if not f.ok:
         return f.cauchy_bound() <= bound
-    return bound >= f.discs[i][2] and (bound - f.discs[i][2]) ** 2 >= f.cc[i]
+    return _disc_cmp(f, i, "le", bound)
 
 
 def _attains(kind, obj, low, name):
@@ -783,7 +813,7 @@ def _attains(kind, obj, low, name):
     if kind == "exact":
         return obj.cmp_modulus(low, name) >= 0
     f, i = obj
-    return f.cc[i] >= (low + f.discs[i][2]) ** 2
+    return _disc_cmp(f, i, "ge", low)
 
 
 def _in_disc(disc, x, y):
