@@ -68,6 +68,7 @@ from functools import lru_cache
 from .numtheory import lcm, sqrt_conductor
 
 _ZERO, _ONE = Fraction(0), Fraction(1)
+_TURNS, _TURNS_KEPT = {}, 1 << 14      # angles evaluated before (_Walk.turns)
 
 __all__ = ["ExpressionError", "Meter", "parse", "evaluate", "evaluate_rational", "conductor", "real_by_construction",
            "MAX_EXPRESSION_CHARS", "MAX_LITERAL_DIGITS", "MAX_NESTING", "MAX_DEPTH", "MAX_EXPONENT", "MAX_BITS",
@@ -462,10 +463,24 @@ class _Walk:
         return _bounded(a1 / a2), (_bounded(b1 / a2) if b1 else _ZERO)
 
     def turns(self, node):
-        """The argument of cos/sin as a rational number of turns (angle = 2 pi * turns)."""
+        """The argument of cos/sin as a rational number of turns (angle = 2 pi * turns).
+
+        The value and the work charged for it are kept per (node, variables) (:data:`_TURNS`, the node
+        held so that its id stays its own): the field's conductor and the value walk ask for the same
+        angle, and a second time the same work is charged at once (the same total, the same error
+        beyond the allowance)."""
+        key = (id(node), tuple(sorted(self.env.items())))
+        kept = _TURNS.get(key)
+        if kept is not None and kept[0] is node:
+            self.meter.charge(kept[2])
+            return kept[1]
+        used = self.meter.used
         a, b = self.linear_pi(node)
         if a != 0:
             raise ExpressionError("the argument of cos/sin must be a rational multiple of pi")
+        if len(_TURNS) >= _TURNS_KEPT:
+            _TURNS.clear()
+        _TURNS[key] = (node, b / 2, self.meter.used - used)
         return b / 2
 
     # conductor ---------------------------------------------------------------------------------
