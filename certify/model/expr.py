@@ -279,6 +279,13 @@ def parse(text):
     if len(text) > MAX_EXPRESSION_CHARS:
         raise ExpressionError(f"an expression of {len(text)} characters, more than {MAX_EXPRESSION_CHARS} "
                               f"(MAX_EXPRESSION_CHARS): {_quote(text)}")
+    return _parse_text(str(text))
+
+
+@lru_cache(maxsize=1 << 12)
+def _parse_text(text):
+    """The tree of a text (kept: a tree is immutable, and every certificate and scheme file of a run
+    repeats the same few expressions; an error is raised anew each time)."""
     tree = _Parser(text).parse()
     if _depth(tree) > MAX_DEPTH:
         raise ExpressionError(f"the expression nests more than {MAX_DEPTH} operations deep (MAX_DEPTH): {_quote(text)}")
