@@ -7,6 +7,7 @@ The comment of each test names the mutants it kills.
 """
 
 import copy
+from fractions import Fraction
 import io
 import json
 
@@ -170,3 +171,85 @@ def test_ok_line_of_a_certificate_that_is_not_certified(tmp_path):
     assert out.getvalue().splitlines() == [
         f"OK   divergent N=6 {path}: replayed, NOT certified: {reason} [scheme file: matches]",
         "1 of 1 certificates verified"]
+
+
+# ------------------------------------------------------------------ Condition 4 (replay_condition4)
+
+class _Condition4:
+    """The part of a Replay that Condition 4 reads: C_nu = 25/64 - sigma_nu (1 + cos(2 pi nu/N)) for the given
+    sigma_nu (C_nu itself where 'C' gives it), recorded as computed unless 'forged' replaces a value."""
+
+    def __init__(self, N, M, sigma, C=None, forged=None):
+        from certify.model.field import field
+        self.F, self.N = field(M), N
+        self.C = {nu: (C or {}).get(nu, Fraction(25, 64) - s * (1 + self.F.cos_turns(Fraction(nu, N))))
+                  for nu, s in sigma.items()}
+        self.values = {f"C_{nu}": c for nu, c in self.C.items()} | {f"sigma_{nu}": s for nu, s in sigma.items()}
+        self.values.update(forged or {})
+
+    def fourier(self, family, nu):
+        assert family == "gamma"
+        return self.F(0) + self.C[nu]
+
+    def value(self, claim, label):
+        return self.F(0) + self.values[label]
+
+
+def _condition4(r):
+    from certify.check.verify import replay_condition4
+    return replay_condition4(r, {"name": "4.a"})
+
+
+def _condition4_failure(r):
+    with pytest.raises(CheckFailure) as info:
+        _condition4(r)
+    return str(info.value)
+
+
+T = Fraction(29, 2 ** 10)       # the threshold of Condition 4.a
+
+
+def test_condition4_threshold_is_29_over_2_to_the_10():
+    """sigma_nu >= 29/2^10 for every nu, decided exactly at the threshold (mutants 72: 30/2^10; 75: 29/2^11;
+    77: the nu after an exact tie not examined)."""
+    ok = Fraction(1, 16)
+    assert _condition4(_Condition4(3, 3, {0: T, 1: ok, 2: ok})) is True
+    assert _condition4(_Condition4(3, 3, {0: T + Fraction(1, 2 ** 11), 1: ok, 2: ok})) is True
+    assert _condition4(_Condition4(3, 3, {0: T - Fraction(1, 2 ** 11), 1: ok, 2: ok})) is False
+    assert _condition4(_Condition4(3, 3, {0: Fraction(20, 2 ** 10), 1: ok, 2: ok})) is False
+    assert _condition4(_Condition4(3, 3, {0: T, 1: T - Fraction(1, 2 ** 30), 2: ok})) is False
+
+
+def test_condition4_examines_every_nu():
+    """A non-real C_nu makes the condition fail, and the later nu are still checked (mutants 24, 25: the
+    result; 26: break); so are the nu after one with 1 + cos = 0 (45); messages name the value (13, 52)."""
+    ok = Fraction(1, 16)
+    from certify.model.field import field
+    z = field(3).zeta(1)
+    r = _Condition4(3, 3, {0: ok, 1: ok, 2: ok}, C={0: Fraction(1, 8) + z / 100})
+    assert _condition4(r) is False
+    r = _Condition4(3, 3, {0: ok, 1: ok, 2: ok}, C={0: Fraction(1, 8) + z / 100}, forged={"C_2": Fraction(1, 3)})
+    assert _condition4_failure(r) == "claim 4.a: recorded C_2 is wrong"
+    r = _Condition4(4, 4, {0: ok, 1: ok, 2: ok, 3: ok}, C={2: Fraction(25, 64)}, forged={"sigma_3": ok / 2})
+    assert _condition4_failure(r) == "claim 4.a: recorded sigma_3 is wrong"
+    assert _condition4(_Condition4(4, 4, {0: ok, 1: ok, 2: ok, 3: ok}, C={2: Fraction(25, 64)})) is True
+    assert _condition4(_Condition4(4, 4, {0: ok, 1: ok, 2: ok, 3: T / 2}, C={2: Fraction(25, 64)})) is False
+
+
+def test_condition4_sign_undecided_by_intervals_fails_closed():
+    """sigma_0 - 29/2^10 = F_2500 (zeta_5 + zeta_5^4) - F_2499 (Fibonacci numbers), about 2^-1735, is not 0
+    but no enclosure up to the precision cap (2048 bits) decides its sign: the claim fails, it is not counted as
+    'does not hold' (mutants 81: message; 88: hi < 1)."""
+    from certify.model.field import field
+    F = field(5)
+    fib = [0, 1]
+    while len(fib) <= 2500:
+        fib.append(fib[-1] + fib[-2])
+    sigma0 = F(T) + fib[2500] * (F.zeta(1) + F.zeta(4)) - fib[2499]
+    from certify.check.intervals import real_interval
+    lo, hi = real_interval(sigma0 - T)
+    assert sigma0 != F(T) and lo < 0 < hi < 1          # undecided at the cap, and narrow
+    ok = Fraction(1, 16)
+    r = _Condition4(5, 5, {0: ok, 1: ok, 2: ok, 3: ok, 4: ok}, C={0: Fraction(25, 64) - 2 * sigma0},
+                    forged={"sigma_0": sigma0})
+    assert _condition4_failure(r) == "claim 4.a: sign of sigma_0 - 29/2^10 undecided by intervals"
