@@ -574,3 +574,30 @@ def test_bounded_curvature_verdict():
     assert v(5, **dict(ok, below_quarter=[True, None])) == "inconclusive"
     assert v(5, **dict(ok, below_quarter=[None, False])) is False
     assert v(5, **dict(ok, c1_spectrum="inconclusive", below_quarter=[False])) is False
+
+
+@pytest.mark.parametrize("M_value,M_field", [(1, 12), (5, 5), (5, 20), (4, 12), (12, 12)])
+def test_decode_element_embeds_q_zeta_m_into_the_field(M_value, M_field):
+    """replay.decode_element: sum_k c_k zeta_m^k recorded in Q(zeta_m) is the element
+    sum_k c_k zeta_M^(k M/m) of the certificate's field Q(zeta_M), exactly (checked against field products)."""
+    from certify.check.replay import decode_element
+    from certify.model.field import CyclotomicField
+    F = CyclotomicField(M_field)
+    coeffs = [Fraction(k * k - 3, 2 * k + 7) for k in range(max(M_value - 1, 1))]
+    obj = coeffs[0] if M_value == 1 else {"M": M_value, "coeffs": [str(c) for c in coeffs]}
+    expected = sum((F(c) * F.zeta(M_field // M_value * k) for k, c in enumerate(coeffs)), F.zero)
+    assert decode_element(str(obj) if M_value == 1 else obj, F) == expected
+    with pytest.raises(CheckFailure):
+        decode_element({"M": 7, "coeffs": ["1", "2"]}, F)                    # 7 does not divide M
+
+
+def test_replay_fourier_sums_are_the_definition():
+    """Replay.fourier (the checker's A_nu, B_nu, C_nu of (3.2)) against sums of field products."""
+    from certify.check.replay import Replay
+    from certify.model.scheme import load_scheme
+    w = load_scheme("li-ma-bao").weights(6)
+    r, F = Replay({}, w), w.field
+    for family in ("alpha", "beta", "gamma"):
+        for nu in range(6):
+            direct = sum((x * F.zeta(F.M // 6 * j * nu) for j, x in enumerate(w.values[family])), F.zero)
+            assert r.fourier(family, nu) == direct

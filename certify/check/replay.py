@@ -1,6 +1,6 @@
 """The state a claim replay works on (see :mod:`certify.check.verify`)."""
 
-from ..model.blocks import fourier_blocks
+from ..model.blocks import fourier_blocks, fourier_sums
 from .decode import exact_coeffs
 from .errors import CheckFailure
 
@@ -15,11 +15,10 @@ def decode_element(obj, F, what="an exact value"):
     if F.M % M:
         raise CheckFailure(f"{what}: lives in Q(zeta_{M}), not in Q(zeta_{F.M})")
     step = F.M // M
-    total = F.zero
+    stretched = [0] * (step * (len(coeffs) - 1) + 1) if coeffs else []
     for k, c in enumerate(coeffs):
-        if c:
-            total = total + F(c) * F.zeta(step * k)
-    return total
+        stretched[step * k] = c                 # c zeta_M^k = c zeta_{F.M}^(step k)
+    return F.element(stretched)                  # sum_k c_k zeta_{F.M}^(step k), reduced once mod Phi
 
 
 class Replay:
@@ -31,6 +30,7 @@ class Replay:
         self.F = weights.field
         self.N = weights.N
         self._blocks = fourier_blocks(weights)
+        self._fourier = {}
         self.cache = {}      # values shared between replays (e.g. the exact eigenvector)
         self.results = {}    # replayed result of each claim so far, by name
 
@@ -39,10 +39,12 @@ class Replay:
         return self._blocks[nu]
 
     def fourier(self, family, nu):
-        """A_nu, B_nu, C_nu straight from (3.2)."""
-        F, N = self.F, self.N
-        return sum((w * F.zeta(F.M // N * (j - 1) * nu)
-                    for j, w in enumerate(self.weights.values[family], start=1)), F.zero)
+        """A_nu, B_nu, C_nu of (3.2), sum_j w_j omega^((j-1) nu), exactly (the model's
+        :func:`certify.model.blocks.fourier_sums`: shifted polynomials reduced once), kept per run."""
+        key = (family, nu)
+        if key not in self._fourier:
+            self._fourier[key] = fourier_sums(self.weights, family, [nu])[0]
+        return self._fourier[key]
 
     def value(self, claim, label):
         if label not in claim.get("values", {}):
