@@ -340,17 +340,17 @@ def _nested(depth):
 def test_envelope_depth_limit(tmp_path):
     # the document is level 1, the certificate object level 2, its key "deep" holds levels 3..
     ok = _certificate(deep=_nested(env.MAX_DEPTH - 2))
-    assert env._depth_ok(ok) and env.read_envelope(_write(tmp_path, ok)) == ok
+    assert env.depth_ok(ok) and env.read_envelope(_write(tmp_path, ok)) == ok
     bad = _certificate(deep=_nested(env.MAX_DEPTH - 1))
-    assert not env._depth_ok(bad)
+    assert not env.depth_ok(bad)
     envelope_fails(_write(tmp_path, bad), f"JSON nested deeper than the limit {env.MAX_DEPTH}")
     dicts = {"a": 0}
     for _ in range(env.MAX_DEPTH - 2):
         dicts = {"a": dicts}
     envelope_fails(_write(tmp_path, _certificate(deep=dicts)), "nested deeper")
     envelope_fails(_write(tmp_path, "[" * 200000 + "]" * 200000), "nested deeper")     # json recursion
-    assert env._depth_ok(_nested(env.MAX_DEPTH)) and not env._depth_ok(_nested(env.MAX_DEPTH + 1))   # containers
-    assert env._depth_ok([[], {}, [[0]]]) and env._depth_ok({})
+    assert env.depth_ok(_nested(env.MAX_DEPTH)) and not env.depth_ok(_nested(env.MAX_DEPTH + 1))   # containers
+    assert env.depth_ok([[], {}, [[0]]]) and env.depth_ok({})
 
 
 def test_envelope_size_limit(tmp_path, monkeypatch):

@@ -13,14 +13,14 @@ from pathlib import Path
 from ..model.canonical import content_hash
 from .errors import CheckFailure
 
-__all__ = ["SCHEMA", "MAX_FILE_BYTES", "MAX_DEPTH", "read_envelope"]
+__all__ = ["SCHEMA", "MAX_FILE_BYTES", "MAX_DEPTH", "depth_ok", "read_envelope"]
 
 SCHEMA = "certify-certificate/1"
 MAX_FILE_BYTES = 256 << 20   # 256 MiB (the archive's largest file is 0.4 MB)
 MAX_DEPTH = 40               # JSON nesting (genuine certificates nest 12 deep)
 
 
-def _depth_ok(doc):
+def depth_ok(doc):
     """True if no value of doc is nested deeper than MAX_DEPTH (level by level: no recursion, each
     container visited once)."""
     level, depth = [doc], 1
@@ -54,7 +54,7 @@ def read_envelope(path):
         raise CheckFailure(f"JSON nested deeper than the limit {MAX_DEPTH}") from None
     except (ValueError, UnicodeDecodeError) as exc:   # JSONDecodeError, or an integer of too many digits
         raise CheckFailure(f"not a JSON file (truncated or corrupted): {str(exc)[:120]}") from None
-    if isinstance(doc, (dict, list)) and not _depth_ok(doc):
+    if isinstance(doc, (dict, list)) and not depth_ok(doc):
         raise CheckFailure(f"JSON nested deeper than the limit {MAX_DEPTH}")
     if not isinstance(doc, dict) or not isinstance(doc.get("certificate"), dict):
         raise CheckFailure("not a certify certificate (no 'certificate' object)")

@@ -50,7 +50,7 @@ from pathlib import Path
 
 from ..model.canonical import content_hash
 from . import decode
-from .envelope import MAX_FILE_BYTES, _depth_ok
+from .envelope import MAX_FILE_BYTES, depth_ok
 from .errors import CheckFailure, expect
 
 __all__ = ["SCHEMA", "CONDITIONS", "COMPONENTS", "quartic_z", "hurwitz_cC", "along_sigma",
@@ -725,7 +725,7 @@ def verify_threshold_file(path):
         raise CheckFailure("JSON nested too deep") from None
     except (ValueError, UnicodeDecodeError) as exc:
         raise CheckFailure(f"not a JSON file: {str(exc)[:120]}") from None
-    expect(isinstance(doc, dict) and _depth_ok(doc) and isinstance(doc.get("certificate"), dict),
+    expect(isinstance(doc, dict) and depth_ok(doc) and isinstance(doc.get("certificate"), dict),
            "not a threshold certificate (no 'certificate' object, or nested too deep)")
     expect(doc.get("content_sha256") == content_hash(doc["certificate"]),
            "content_sha256 does not match the content (the file was edited or corrupted)")
