@@ -196,8 +196,9 @@ class _Condition4:
 
 
 def _condition4(r):
-    from certify.check.verify import replay_condition4
-    return replay_condition4(r, {"name": "4.a"})
+    """The per-nu verdicts of Condition 4 ("holds" / "fails" / "undefined")."""
+    from certify.check.verify import _condition4_at
+    return [_condition4_at(r, {"name": "4.a"}, nu)[0] for nu in range(r.N)]
 
 
 def _condition4_failure(r):
@@ -212,12 +213,12 @@ T = Fraction(29, 2 ** 10)       # the threshold of Condition 4.a
 def test_condition4_threshold_is_29_over_2_to_the_10():
     """sigma_nu >= 29/2^10 for every nu, decided exactly at the threshold (mutants 72: 30/2^10; 75: 29/2^11;
     77: the nu after an exact tie not examined)."""
-    ok = Fraction(1, 16)
-    assert _condition4(_Condition4(3, 3, {0: T, 1: ok, 2: ok})) is True
-    assert _condition4(_Condition4(3, 3, {0: T + Fraction(1, 2 ** 11), 1: ok, 2: ok})) is True
-    assert _condition4(_Condition4(3, 3, {0: T - Fraction(1, 2 ** 11), 1: ok, 2: ok})) is False
-    assert _condition4(_Condition4(3, 3, {0: Fraction(20, 2 ** 10), 1: ok, 2: ok})) is False
-    assert _condition4(_Condition4(3, 3, {0: T, 1: T - Fraction(1, 2 ** 30), 2: ok})) is False
+    ok, H, F = Fraction(1, 16), "holds", "fails"
+    assert _condition4(_Condition4(3, 3, {0: T, 1: ok, 2: ok})) == [H, H, H]
+    assert _condition4(_Condition4(3, 3, {0: T + Fraction(1, 2 ** 11), 1: ok, 2: ok})) == [H, H, H]
+    assert _condition4(_Condition4(3, 3, {0: T - Fraction(1, 2 ** 11), 1: ok, 2: ok})) == [F, H, H]
+    assert _condition4(_Condition4(3, 3, {0: Fraction(20, 2 ** 10), 1: ok, 2: ok})) == [F, H, H]
+    assert _condition4(_Condition4(3, 3, {0: T, 1: T - Fraction(1, 2 ** 30), 2: ok})) == [H, F, H]
 
 
 def test_condition4_examines_every_nu():
@@ -227,13 +228,14 @@ def test_condition4_examines_every_nu():
     from certify.model.field import field
     z = field(3).zeta(1)
     r = _Condition4(3, 3, {0: ok, 1: ok, 2: ok}, C={0: Fraction(1, 8) + z / 100})
-    assert _condition4(r) is False
+    assert _condition4(r) == ["fails", "holds", "holds"]
     r = _Condition4(3, 3, {0: ok, 1: ok, 2: ok}, C={0: Fraction(1, 8) + z / 100}, forged={"C_2": Fraction(1, 3)})
     assert _condition4_failure(r) == "claim 4.a: recorded C_2 is wrong"
     r = _Condition4(4, 4, {0: ok, 1: ok, 2: ok, 3: ok}, C={2: Fraction(25, 64)}, forged={"sigma_3": ok / 2})
     assert _condition4_failure(r) == "claim 4.a: recorded sigma_3 is wrong"
-    assert _condition4(_Condition4(4, 4, {0: ok, 1: ok, 2: ok, 3: ok}, C={2: Fraction(25, 64)})) is True
-    assert _condition4(_Condition4(4, 4, {0: ok, 1: ok, 2: ok, 3: T / 2}, C={2: Fraction(25, 64)})) is False
+    assert _condition4(_Condition4(4, 4, {0: ok, 1: ok, 2: ok, 3: ok}, C={2: Fraction(25, 64)})) == ["holds"] * 4
+    assert _condition4(_Condition4(4, 4, {0: ok, 1: ok, 2: ok, 3: T / 2}, C={2: Fraction(99, 256)})) == [
+        "holds", "holds", "undefined", "fails"]
 
 
 def test_condition4_sign_undecided_by_intervals_fails_closed():
