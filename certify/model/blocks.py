@@ -147,7 +147,7 @@ def _block_from_terms(weights, nu, grouped):
     sum is reduced once modulo Phi_M (:func:`certify.model.poly.element`): the same exact entry as
     the sum of field products."""
     N, F = weights.N, weights.field
-    M, step = F.M, F.M // N
+    M, shift = F.M, F.M // N * nu % F.M                       # omega^(k nu) = zeta_M^(k shift)
     zero = F.zero
     rows, support = [], []
     for cols in grouped:
@@ -157,11 +157,12 @@ def _block_from_terms(weights, nu, grouped):
                 if col or nu == 0:
                     row[col] = value
                 continue
-            raw = fmpq_poly()
+            raw = None
             for k, p in terms:
-                s = step * k * nu % M
-                raw += p.left_shift(s) if s else p
-            row[col] = element(F, raw)
+                s = shift * k % M
+                q = p.left_shift(s) if s else p
+                raw = q if raw is None else raw + q
+            row[col] = element(F, raw if raw is not None else fmpq_poly())
         rows.append(tuple(row))
         support.append(tuple(col for col, _, _ in cols if not row[col].is_zero()))
     return Block(N, nu, F, tuple(rows), tuple(support))
