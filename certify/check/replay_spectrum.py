@@ -779,12 +779,16 @@ def _disc_cmp(f, i, op, t):
     if key in f.memo:
         return f.memo[key]
     r, cc = f.discs[i][2], f.cc[i]
-    if op == "lt":
-        out = True if r < t and cc < (t - r) ** 2 else (False if cc >= (t + r) ** 2 else None)
-    elif op == "le":
-        out = t >= r and (t - r) ** 2 >= cc
-    else:
-        out = cc >= (t + r) ** 2
+    # in integers: r = rn/rd, cc = cn/cd, t = tn/td (positive denominators); t - r = u/w, t + r = v/w
+    rn, rd, cn, cd, tn, td = r.numerator, r.denominator, cc.numerator, cc.denominator, t.numerator, t.denominator
+    u, v, w = tn * rd - rn * td, tn * rd + rn * td, td * rd
+    c_w2 = cn * w * w                                  # cc < (t -+ r)^2  iff  cn w^2 < (u or v)^2 cd
+    if op == "lt":                                     # r < t and cc < (t - r)^2; else cc >= (t + r)^2
+        out = True if u > 0 and c_w2 < u * u * cd else (False if c_w2 >= v * v * cd else None)
+    elif op == "le":                                   # t >= r and (t - r)^2 >= cc
+        out = u >= 0 and u * u * cd >= c_w2
+    else:                                              # cc >= (t + r)^2
+        out = c_w2 >= v * v * cd
     f.memo[key] = out
     return out
 
