@@ -60,6 +60,10 @@ SUMMARY = [
     # 150, 156, 157 (message)
     (_set("summary", "regularity", "leaves", lambda v: v + 1),
      "summary: regularity disagrees with the replayed quadtrees and routes"),
+    # the summary's fields are exactly the documented ones, its reason the replayed one (_expect_keys' name)
+    (_set("summary", "forged", 1), "summary: unknown field(s) ['forged']"),
+    (lambda content: content["summary"].pop("reason"), "summary: missing 'reason'"),
+    (_set("summary", "reason", "forged"), "summary: reason is not the first unproven claim's (decisions.summary_reason)"),
 ]
 
 
@@ -255,3 +259,39 @@ def test_condition4_sign_undecided_by_intervals_fails_closed():
     r = _Condition4(5, 5, {0: ok, 1: ok, 2: ok, 3: ok, 4: ok}, C={0: Fraction(25, 64) - 2 * sigma0},
                     forged={"sigma_0": sigma0})
     assert _condition4_failure(r) == "claim 4.a: sign of sigma_0 - 29/2^10 undecided by intervals"
+
+
+# ------------------------------------------------------------------ the threshold certificate in a folder run
+
+def _threshold_folder(tmp_path):
+    import shutil
+    folder = tmp_path / "archive" / "condition4"
+    shutil.copytree(fg.ARCHIVE / "condition4", folder)
+    return folder / "threshold.json"
+
+
+def _run(path):
+    out = io.StringIO()
+    code = verify_paths([str(path.parent.parent)], out=out)
+    return code, out.getvalue().splitlines()
+
+
+def test_threshold_certificate_lines(tmp_path, monkeypatch):
+    """threshold.json in a folder run: one OK line with the replayed interval (_verify_one 4,
+    _verify_threshold_one 1-7), a FAIL line and exit 1 for an edited file (8) and for a checker error, whose
+    type and first 120 characters are shown (9-12)."""
+    from certify.check import verify as V
+    from certify.check.replay_threshold import verify_threshold_file
+    path = _threshold_folder(tmp_path)
+    line = verify_threshold_file(path).line()
+    assert line.startswith("OK condition 4.a threshold: sigma in (9/320, 19/48) exactly")
+    assert _run(path) == (0, [f"OK   condition4 threshold {path}: {line[3:]}", "1 of 1 certificates verified"])
+    path.write_text(path.read_text().replace('"9/320"', '"9/330"', 1))
+    assert _run(path) == (1, [f"FAIL condition4 threshold {path}: content_sha256 does not match the content "
+                              "(the file was edited or corrupted)", "0 of 1 certificates verified"])
+
+    def crash(p):
+        raise ValueError("x" * 200)
+    monkeypatch.setattr(V, "verify_threshold_file", crash)
+    assert _run(path) == (1, [f"FAIL condition4 threshold {path}: checker error (ValueError: {'x' * 120})",
+                              "0 of 1 certificates verified"])
