@@ -295,3 +295,31 @@ def test_threshold_certificate_lines(tmp_path, monkeypatch):
     monkeypatch.setattr(V, "verify_threshold_file", crash)
     assert _run(path) == (1, [f"FAIL condition4 threshold {path}: checker error (ValueError: {'x' * 120})",
                               "0 of 1 certificates verified"])
+
+
+# ------------------------------------------------------------------ folder runs (collect, verify_paths)
+
+def test_parallel_run_prints_what_the_serial_run_prints(tmp_path, capsys):
+    """--jobs 2 over several paths: the same lines, in the order of the files, as one process (verify_paths
+    mutants of the parallel branch: no order, no results, no map); every path given is collected (collect 6:
+    '=' for '+='); no file at all is exit 2 with a message on stderr (9-15)."""
+    import shutil
+    folder = tmp_path / "a"
+    for scheme, N in (("deng-ma", 5), ("li-ma-bao", 3), ("novara-romani", 6)):
+        (folder / scheme).mkdir(parents=True)
+        shutil.copy(fg.ARCHIVE / scheme / f"N{N:03d}.json", folder / scheme)
+    bad = fg.write_text(tmp_path / "b", "foo", "N123.json", "{}")
+    paths = [str(folder), str(bad)]
+    serial, parallel = io.StringIO(), io.StringIO()
+    assert verify_paths(paths, out=serial) == 1
+    assert verify_paths(paths, out=parallel, jobs=2) == 1
+    lines = serial.getvalue().splitlines()
+    assert parallel.getvalue().splitlines() == lines
+    assert [line.split()[1] for line in lines[:4]] == ["deng-ma", "li-ma-bao", "novara-romani", "foo"]
+    assert lines[4] == "3 of 4 certificates verified"
+    capsys.readouterr()
+    empty = tmp_path / "empty"
+    empty.mkdir()
+    out = io.StringIO()
+    assert verify_paths([str(empty)], out=out) == 2 and out.getvalue() == ""
+    assert capsys.readouterr().err == "certify verify: no certificate files found\n"
