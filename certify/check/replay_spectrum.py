@@ -602,17 +602,17 @@ def _replay_exact_roots(rec, polys, pieces, F, where):
     for k, p in enumerate(polys):
         if len(p) == 2:                          # a piece x - v: its root v, once
             linear.setdefault(-p[0], []).append(k)
+    others = [k for k, p in enumerate(polys) if len(p) != 2]
     for x in rec.roots:
         v, m, by_piece = x.value, x.mult, x.by_piece
         vs = _exact_str(v)
         _expect(x.value_str == vs, name, f"{where}: exact root {_short(x.value_str)}: value_str differs from the value")
         _expect(all(v != y.value for y in roots), name, f"{where}: exact root {vs} is listed twice")
         hits = {k: 1 for k in linear.get(v, [])}
-        for k, p in enumerate(rest):
-            if len(polys[k]) == 2:
-                rest[k] = [F.one] if k in hits else p
-            else:
-                hits[k], rest[k] = _deflate(p, v)
+        for k in hits:                           # the linear pieces x - v
+            rest[k] = [F.one]
+        for k in others:                         # the others, by exact deflation
+            hits[k], rest[k] = _deflate(rest[k], v)
         for k in set(hits) | set(by_piece):
             if hits.get(k, 0) != by_piece.get(k, 0):
                 _fail(name, f"{where}: exact root {vs}: recorded multiplicity {by_piece.get(k, 0)} in piece {k} "

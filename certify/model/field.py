@@ -239,7 +239,7 @@ def field(M):
 class CyclotomicNumber:
     """An exact element of Q(zeta_M); immutable."""
 
-    __slots__ = ("field", "poly", "_ints", "_conj")
+    __slots__ = ("field", "poly", "_ints", "_conj", "_hash")
 
     def __init__(self, F, poly):
         self.field = F
@@ -331,7 +331,11 @@ class CyclotomicNumber:
         return self.poly == other.poly
 
     def __hash__(self):
-        return hash((self.field.M, str(self.poly)))
+        try:
+            return self._hash
+        except AttributeError:
+            self._hash = hash((self.field.M, str(self.poly)))      # kept: the element never changes
+            return self._hash
 
     def __repr__(self):
         return f"<{self.poly} in Q(zeta_{self.field.M})>"
