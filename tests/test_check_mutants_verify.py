@@ -7,6 +7,7 @@ The comment of each test names the mutants it kills.
 """
 
 import copy
+from types import SimpleNamespace
 from fractions import Fraction
 import io
 import json
@@ -233,6 +234,8 @@ def test_condition4_examines_every_nu():
     z = field(3).zeta(1)
     r = _Condition4(3, 3, {0: ok, 1: ok, 2: ok}, C={0: Fraction(1, 8) + z / 100})
     assert _condition4(r) == ["fails", "holds", "holds"]
+    from certify.check.verify import _condition4_at
+    assert _condition4_at(r, {"name": "4.a"}, 0) == ("fails", False)        # no sigma_0 is recorded then
     r = _Condition4(3, 3, {0: ok, 1: ok, 2: ok}, C={0: Fraction(1, 8) + z / 100}, forged={"C_2": Fraction(1, 3)})
     assert _condition4_failure(r) == "claim 4.a: recorded C_2 is wrong"
     r = _Condition4(4, 4, {0: ok, 1: ok, 2: ok, 3: ok}, C={2: Fraction(25, 64)}, forged={"sigma_3": ok / 2})
@@ -323,3 +326,35 @@ def test_parallel_run_prints_what_the_serial_run_prints(tmp_path, capsys):
     out = io.StringIO()
     assert verify_paths([str(empty)], out=out) == 2 and out.getvalue() == ""
     assert capsys.readouterr().err == "certify verify: no certificate files found\n"
+
+
+# ------------------------------------------------------------------ symmetry, checker errors
+
+def _weights(N, **values):
+    base = {family: [Fraction(1, 7)] * N for family in ("alpha", "beta", "gamma")}
+    return SimpleNamespace(N=N, weights=SimpleNamespace(values=base | values))
+
+
+def test_symmetry_checks_every_mirror_pair():
+    """The mirror pairs of docs/reading-notes.md section 1 (alpha and gamma: j <-> 2 - j, beta: j <-> 3 - j,
+    mod N); one broken pair breaks the symmetry (replay_symmetry mutants 16: no pair; 18: the pairs of the last
+    two j at N = 3; 28: 'or')."""
+    from certify.check.verify import replay_symmetry
+    third = Fraction(1, 3)
+    assert replay_symmetry(_weights(3), {}) is True
+    assert replay_symmetry(_weights(3, alpha=[third, 1, 2]), {}) is False          # alpha_2 != alpha_3
+    assert replay_symmetry(_weights(3, gamma=[1, 2, third]), {}) is False          # gamma_2 != gamma_3
+    assert replay_symmetry(_weights(3, beta=[1, 2, 5]), {}) is False               # beta_1 != beta_2
+    assert replay_symmetry(_weights(3, beta=[1, 1, 5]), {}) is True                # beta_3 is its own mirror
+    assert replay_symmetry(_weights(5, beta=[1, 1, 4, 6, 4]), {}) is True          # beta_3 = beta_5
+    assert replay_symmetry(_weights(5, beta=[1, 1, 4, 6, 5]), {}) is False
+
+
+def test_checker_error_is_named_by_type_and_first_120_characters(monkeypatch):
+    """Any error but a CheckFailure while checking a file is that file's reason (try_verify mutants 13-15)."""
+    from certify.check import verify as V
+
+    def crash(*args, **kwargs):
+        raise ValueError("y" * 200)
+    monkeypatch.setattr(V, "verify_file", crash)
+    assert V.try_verify("N005.json") == (None, f"checker error (ValueError: {'y' * 120})")
