@@ -144,7 +144,7 @@ class _Decoder:
     coefficients, as the producer writes); cached by their text (the same values recur)."""
 
     def __init__(self, F):
-        self.F, self.cache = F, {}
+        self.F, self.cache, self.pieces = F, {}, {}
 
     def __call__(self, obj, what="claim block_spectra: an exact value", k=None):
         """The element; ``what`` (followed by ``k`` if given) names the datum in a rejection."""
@@ -226,12 +226,35 @@ def _read_root(x, what, dec, n_pieces):
 
 
 def _read_piece(p, what, dec):
+    """A recorded piece (indices, label, charpoly), validated; a record read before with the same
+    fields (:func:`_piece_key`) gives the same values (``dec.pieces``: pieces of one index recur in
+    every block)."""
+    key = _piece_key(p)
+    kept = dec.pieces.get(key) if key is not None else None
+    if kept is not None:
+        return SimpleNamespace(indices=list(kept[0]), label=kept[1], charpoly=list(kept[2]))
     mapping(p, what, ("indices", "label", "charpoly"))
-    return SimpleNamespace(
+    out = SimpleNamespace(
         indices=list(integers(p["indices"], f"{what} index", 0, SIZE - 1, max_len=SIZE)),
         label=string(p["label"], f"{what} label", max_len=MAX_LABEL),
         charpoly=[dec(c, f"{what} charpoly coefficient", j)
                   for j, c in enumerate(array(p["charpoly"], f"{what} charpoly", max_len=SIZE + 1))])
+    if key is not None:
+        dec.pieces[key] = (tuple(out.indices), out.label, tuple(out.charpoly))
+    return out
+
+
+def _piece_key(p):
+    """(indices, label, charpoly) of a recorded piece whose fields are a list of ints, a string and a
+    list of strings (exact types: a bool or a float never shares the key of an int), else None."""
+    if type(p) is not dict:
+        return None
+    indices, label, charpoly = p.get("indices"), p.get("label"), p.get("charpoly")
+    if type(indices) is not list or type(label) is not str or type(charpoly) is not list:
+        return None
+    if any(type(i) is not int for i in indices) or any(type(c) is not str for c in charpoly):
+        return None
+    return tuple(indices), label, tuple(charpoly)
 
 
 def _read_block(e, nu, N, dec):
