@@ -220,6 +220,8 @@ def test_condition4_threshold_is_29_over_2_to_the_10():
     77: the nu after an exact tie not examined)."""
     ok, H, F = Fraction(1, 16), "holds", "fails"
     assert _condition4(_Condition4(3, 3, {0: T, 1: ok, 2: ok})) == [H, H, H]
+    from certify.check.verify import _condition4_at
+    assert _condition4_at(_Condition4(3, 3, {0: T}), {"name": "4.a"}, 0) == ("holds", True)   # sigma_0 recorded
     assert _condition4(_Condition4(3, 3, {0: T + Fraction(1, 2 ** 11), 1: ok, 2: ok})) == [H, H, H]
     assert _condition4(_Condition4(3, 3, {0: T - Fraction(1, 2 ** 11), 1: ok, 2: ok})) == [F, H, H]
     assert _condition4(_Condition4(3, 3, {0: Fraction(20, 2 ** 10), 1: ok, 2: ok})) == [F, H, H]
@@ -358,3 +360,79 @@ def test_checker_error_is_named_by_type_and_first_120_characters(monkeypatch):
         raise ValueError("y" * 200)
     monkeypatch.setattr(V, "verify_file", crash)
     assert V.try_verify("N005.json") == (None, f"checker error (ValueError: {'y' * 120})")
+
+
+# ------------------------------------------------------------------ exact values (replay.py), Table 3 (replay_condition)
+
+def test_decode_element_embeds_every_coefficient():
+    """{"M": 2, "coeffs": [a, b]} is a + b zeta_2 = a - b in any Q(zeta_{2k}) (decode_element mutant 9: only a);
+    a number of a field that does not divide F's M is refused by name (13)."""
+    from certify.check.replay import decode_element
+    from certify.model.field import field
+    F = field(4)
+    assert decode_element({"M": 2, "coeffs": ["3", "1"]}, F, "x") == F(2)
+    assert decode_element({"M": 4, "coeffs": ["0", "1"]}, F, "x") == F.zeta(1)
+    with pytest.raises(CheckFailure) as info:
+        decode_element({"M": 5, "coeffs": ["0", "1"]}, F, "x")
+    assert str(info.value) == "x: lives in Q(zeta_5), not in Q(zeta_4)"
+
+
+def test_a_missing_value_is_named():
+    """Replay.value: a label the claim does not record is a CheckFailure naming claim and label, also when the
+    claim has no values at all (mutants 3, 5, 8-10)."""
+    from certify.check.replay import Replay
+    for claim in ({"name": "2.a", "values": {"A_1": "5/8"}}, {"name": "2.a"}):
+        with pytest.raises(CheckFailure) as info:
+            Replay.value(None, claim, "A_4")
+        assert str(info.value) == "claim 2.a: value A_4 is missing"
+
+
+class _Table3:
+    """The part of a Replay that Table 3 reads: A_nu, B_nu, C_nu (periodic in nu), recorded values from the claim."""
+
+    def __init__(self, N, A, B=(), C=()):
+        from certify.model.field import field
+        self.F, self.N = field(4), N
+        self.sums = {"alpha": list(A), "beta": list(B) or [0] * N, "gamma": list(C) or [0] * N}
+
+    def fourier(self, family, nu):
+        return self.F(0) + self.sums[family][nu % self.N]
+
+    def value(self, claim, label):
+        return self.F(0) + claim["values"][label]
+
+
+def _table3(r, name, values):
+    from certify.check.verify import replay_condition
+    return replay_condition(r, {"name": name, "values": values})
+
+
+def test_table3_conditions_from_the_fourier_sums():
+    """Condition 2 needs A_1 = A_{N-1} = 5/8, both (mutants _replay_equalities 46: 'or'; replay_condition 74:
+    A_{N+1} for A_{N-1}); Condition 3 at N = 4 reads A_0 and A_2 (83: N == 4 taken for N == 3)."""
+    h, f = Fraction(1, 2), Fraction(5, 8)
+    r = _Table3(5, [h, f, h, h, Fraction(3, 8)])
+    assert _table3(r, "2.a", {"A_1": f, "A_4": Fraction(3, 8)}) is False
+    r = _Table3(5, [h, f, h, h, f])
+    assert _table3(r, "2.a", {"A_1": f, "A_4": f}) is True
+    r = _Table3(4, [h, f, h, f])
+    assert _table3(r, "3.a", {"A_0": h, "A_2": h}) is True
+    r = _Table3(4, [h, f, Fraction(1, 4), f])
+    assert _table3(r, "3.a", {"A_0": h, "A_2": Fraction(1, 4)}) is False
+
+
+def test_recorded_value_labels_are_exactly_the_replayed_ones():
+    """Extra or missing values are named, the first four in order (_expect_value_labels 3, 31, 33)."""
+    h, f = Fraction(1, 2), Fraction(5, 8)
+    r = _Table3(5, [h, f, h, h, f])
+    extra = {"A_1": f, "A_4": f} | {f"x{k}": 0 for k in range(5)}
+    with pytest.raises(CheckFailure) as info:
+        _table3(r, "2.a", extra)
+    assert str(info.value) == "claim 2.a: values not replayed: ['x0', 'x1', 'x2', 'x3']"
+    r = _Table3(7, [h] * 7)
+    with pytest.raises(CheckFailure) as info:
+        _table3(r, "3.a", {"A_0": h})
+    assert str(info.value) == "claim 3.a: values missing: ['A_2', 'A_3', 'A_4', 'A_5']"
+    with pytest.raises(CheckFailure) as info:
+        _table3(r, "3.a", [h])
+    assert str(info.value) == "claim 3.a: values: expected an object, found list"
