@@ -68,6 +68,36 @@ SUMMARY = [
 ]
 
 
+def _definition(edit):
+    """Edit the embedded scheme definition and record its true sha256 (only the definition itself is wrong)."""
+    def forge(content):
+        from certify.model.canonical import content_hash
+        edit(content["scheme"]["definition"])
+        content["scheme"]["sha256"] = content_hash(content["scheme"]["definition"])
+    return forge
+
+
+SCHEME = [
+    # _weights: the records' names (3, 6, 7, 11, 12, 59, 62, 63, 67, 68, 83, 84, 87) and messages (24-28, 31, 37,
+    # 38, 40, 47, 48, 50)
+    (lambda content: content["scheme"].pop("sha256"), "scheme: missing 'sha256'"),
+    (_set("scheme", "sha256", "0" * 64), "scheme: recorded sha256 is not that of the definition"),
+    (_set("scheme", "name", "li-ma-bao"), "scheme: the recorded name is not the definition's"),
+    (_definition(lambda d: d.update(format=99)), "scheme: certified definition: 'format = 1' is required"),
+    (_definition(lambda d: d["valence"].pop("general")), "scheme: the definition gives no weights for N=6"),
+    (lambda content: content["weights"].pop("gamma"), "weights: missing 'gamma'"),
+    (_set("weights", []), "weights: expected an object, found list"),
+    (lambda content: content["weights"]["alpha"].pop(), "weights: alpha: 5 entries, 6 required"),
+    (_set("weights", "beta", "159/512"), "weights: beta: expected a list, found str"),
+]
+
+
+@pytest.mark.parametrize("k", range(len(SCHEME)))
+def test_forged_scheme_or_weights_are_rejected_by_name(genuine, tmp_path, k):
+    edit, expected = SCHEME[k]
+    assert _rejection(genuine, edit, tmp_path) == expected
+
+
 @pytest.mark.parametrize("k", range(len(SUMMARY)))
 def test_forged_summary_is_rejected_by_name(genuine, tmp_path, k):
     edit, expected = SUMMARY[k]
