@@ -1,24 +1,25 @@
 """The state a claim replay works on (see :mod:`certify.check.verify`)."""
 
 from ..model.blocks import fourier_blocks, fourier_sums
-from .decode import exact_coeffs
+from .decode import exact_ratios
 from .errors import CheckFailure
 
 __all__ = ["Replay", "decode_element"]
 
 
 def decode_element(obj, F, what="an exact value"):
-    """An encoded exact number as an element of F (validated; its M must divide F's M)."""
-    M, coeffs = exact_coeffs(obj, what)
+    """An encoded exact number as an element of F (validated; its M must divide F's M):
+    sum_k (p_k/q_k) zeta_m^k = sum_k (p_k/q_k) zeta_M^(k M/m), reduced once mod Phi_M."""
+    M, pairs = exact_ratios(obj, what)
     if M == 1:
-        return F(coeffs[0])
+        return F.element_from_ratios(pairs[:1])
     if F.M % M:
         raise CheckFailure(f"{what}: lives in Q(zeta_{M}), not in Q(zeta_{F.M})")
     step = F.M // M
-    stretched = [0] * (step * (len(coeffs) - 1) + 1) if coeffs else []
-    for k, c in enumerate(coeffs):
-        stretched[step * k] = c                 # c zeta_M^k = c zeta_{F.M}^(step k)
-    return F.element(stretched)                  # sum_k c_k zeta_{F.M}^(step k), reduced once mod Phi
+    stretched = [(0, 1)] * (step * (len(pairs) - 1) + 1) if pairs else []
+    for k, pq in enumerate(pairs):
+        stretched[step * k] = pq
+    return F.element_from_ratios(stretched)
 
 
 class Replay:
