@@ -92,6 +92,43 @@ SCHEME = [
 ]
 
 
+from certify.check.verify import MAX_DEPTH_OPTION, MAX_NETS_OPTION, TOOL_VERSIONS    # noqa: E402
+
+TOOL = [
+    # _check_tool_and_options: names (3, 6, 7, 11, 12, 45, 48, 49, 53, 54, 67, 76, 77, 80, 89, 90), ranges (68, 69,
+    # 73, 81, 82, 86), messages quoted in 40 characters (18, 26, 29, 31, 39, 42, 56); verify_content 22
+    (lambda content: content["tool"].pop("version"), "tool: missing 'version'"),
+    (_set("tool", "name", "x" * 60), f"tool: {'x' * 40!r} is not certify"),
+    (_set("tool", "version", "9" * 60),
+     f"tool: version {'9' * 40!r} is not one whose certificates this checker reads ({TOOL_VERSIONS.pattern})"),
+    (lambda content: content["options"].pop("max_nets"), "options: missing 'max_nets'"),
+    (_set("options", "forged", 1), "options: unknown option(s) ['forged']"),
+    (_set("options", "max_nets", 0), f"options.max_nets: 0 is outside 1..{MAX_NETS_OPTION}"),
+    (_set("options", "max_nets", MAX_NETS_OPTION + 1),
+     f"options.max_nets: {MAX_NETS_OPTION + 1} is outside 1..{MAX_NETS_OPTION}"),
+    (_set("options", "max_depth", -1), f"options.max_depth: -1 is outside 0..{MAX_DEPTH_OPTION}"),
+    (_set("options", "max_depth", MAX_DEPTH_OPTION + 1),
+     f"options.max_depth: {MAX_DEPTH_OPTION + 1} is outside 0..{MAX_DEPTH_OPTION}"),
+    (_set("forged", 1), "certificate: unknown field(s) ['forged']"),
+]
+
+
+@pytest.mark.parametrize("k", range(len(TOOL)))
+def test_forged_tool_or_options_are_rejected_by_name(genuine, tmp_path, k):
+    edit, expected = TOOL[k]
+    assert _rejection(genuine, edit, tmp_path) == expected
+
+
+def test_valence_of_the_content_is_range_checked(genuine):
+    """verify_content on its own (the API's entry) checks N (mutants 13, 14)."""
+    from certify.check.verify import MAX_N, verify_content
+    content = copy.deepcopy(genuine["certificate"])
+    content["N"] = 2
+    with pytest.raises(CheckFailure) as info:
+        verify_content(content)
+    assert str(info.value) == f"N: 2 is outside 3..{MAX_N}"
+
+
 @pytest.mark.parametrize("k", range(len(SCHEME)))
 def test_forged_scheme_or_weights_are_rejected_by_name(genuine, tmp_path, k):
     edit, expected = SCHEME[k]
