@@ -110,6 +110,14 @@ TOOL = [
     (_set("options", "max_depth", MAX_DEPTH_OPTION + 1),
      f"options.max_depth: {MAX_DEPTH_OPTION + 1} is outside 0..{MAX_DEPTH_OPTION}"),
     (_set("forged", 1), "certificate: unknown field(s) ['forged']"),
+    # verify_content: field (42, 45, 46, 50, 51, 56-59), claims (63, 69, 70, 120), summary (123, 129, 130)
+    (_set("field", {}), "field: missing 'M'"),
+    (_set("field", "M", 0), "field.M: 0 is outside 1..inf"),
+    (_set("field", "M", 1), "field: recorded M is not that of the weights (Q(zeta_6))"),
+    (_set("claims", {}), "claims: expected a list, found dict"),
+    (lambda content: content["claims"].__delitem__(slice(0, 2)),       # the claims 1.a and 2.a
+     "claims: missing 1.a, 2.a"),
+    (_set("summary", []), "summary: expected an object, found list"),
 ]
 
 
@@ -503,3 +511,23 @@ def test_recorded_value_labels_are_exactly_the_replayed_ones():
     with pytest.raises(CheckFailure) as info:
         _table3(r, "3.a", [h])
     assert str(info.value) == "claim 3.a: values: expected an object, found list"
+
+
+def test_forged_claim_name_is_named(genuine, tmp_path):
+    """A claim of no known name is refused by its place in the list (verify_content 81, 82, 84, 85)."""
+    message = _rejection(genuine, lambda content: content["claims"][0].update(name="forged"), tmp_path)
+    assert message.startswith("claims[0].name: 'forged' is not one of ['1.a', ")
+
+
+@pytest.mark.parametrize("error, expected", [
+    (RecursionError, "claim symmetry: the recorded data exceed the checker's resources"),
+    (ValueError, f"claim symmetry: malformed certificate data (ValueError: {'z' * 120})"),
+])
+def test_an_error_inside_a_replay_fails_that_claim(genuine, tmp_path, monkeypatch, error, expected):
+    """Any error of a replay rule is a one-line failure of its claim (verify_content 158-162)."""
+    from certify.check import verify as V
+
+    def crash(r, claim):
+        raise error("z" * 200)
+    monkeypatch.setitem(V.REPLAY, "symmetry", crash)
+    assert _rejection(genuine, lambda content: None, tmp_path) == expected
