@@ -531,3 +531,10 @@ def test_an_error_inside_a_replay_fails_that_claim(genuine, tmp_path, monkeypatc
         raise error("z" * 200)
     monkeypatch.setitem(V.REPLAY, "symmetry", crash)
     assert _rejection(genuine, lambda content: None, tmp_path) == expected
+
+
+def test_net_budget_one_is_a_valid_option(genuine, tmp_path):
+    """max_nets is 1..2^30 and does not influence the replay (the recorded quadtrees are followed): the genuine
+    content with max_nets = 1 verifies (_check_tool_and_options 78: the range starting at 2)."""
+    path = fg.write(fg.forge(genuine, _set("options", "max_nets", 1)), tmp_path)
+    assert verify_file(path).summary["certified"] is True
