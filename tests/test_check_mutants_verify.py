@@ -538,3 +538,57 @@ def test_net_budget_one_is_a_valid_option(genuine, tmp_path):
     content with max_nets = 1 verifies (_check_tool_and_options 78: the range starting at 2)."""
     path = fg.write(fg.forge(genuine, _set("options", "max_nets", 1)), tmp_path)
     assert verify_file(path).summary["certified"] is True
+
+
+def _rejection_at(doc, edit, tmp_path, folder):
+    path = fg.write_text(tmp_path, folder, "N006.json", json.dumps(fg.forge(doc, edit)))
+    with pytest.raises(CheckFailure) as info:
+        verify_file(path)
+    return str(info.value)
+
+
+@pytest.mark.parametrize("edit, folder, expected", [
+    # verify_file: what is read before the replay is named (mutants 8, 18, 23, 26, 31, 38, 42)
+    (_set("N", "6"), "deng-ma", "N: expected an integer, found str"),
+    (_set("scheme", []), "deng-ma", "scheme: expected an object, found list"),
+    (_set("scheme", "name", "x" * 65), "x", "scheme name: a string of 65 characters exceeds the limit 64"),
+    (_set("scheme", "name", 5), "x", "scheme name: expected a string, found int"),
+    # verify_content: the depth caps (212, 215, 219, 224)
+    (lambda c: c["options"].update(max_depth=0) or c["jacobian"].update(max_depth_option=0), "deng-ma",
+     "condition_5a: a quadtree of depth 1 exceeds the recorded max_depth 0"),
+    (_set("jacobian", "max_depth_option", 9), "deng-ma", "jacobian: max_depth_option 9 is not options.max_depth 10"),
+    # _expect_keys: four unknown names of at most 30 characters (18, 19)
+    (lambda c: c.update({f"{k}" * 40: 0 for k in range(5)}), "deng-ma",
+     f"certificate: unknown field(s) {[str(k) * 30 for k in range(4)]}"),
+])
+def test_forged_file_data_are_rejected_by_name(genuine, tmp_path, edit, folder, expected):
+    assert _rejection_at(genuine, edit, tmp_path, folder) == expected
+
+
+def test_strict_accepts_a_matching_scheme_file(genuine, tmp_path):
+    """--strict verifies a certificate whose scheme file matches (verify_file 73, 74)."""
+    path = fg.write(genuine, tmp_path)
+    assert verify_file(path, strict=True).scheme_file == "matches"
+
+
+def test_errors_of_the_scheme_and_summary_steps_are_named(genuine, tmp_path, monkeypatch):
+    """A SchemeError while forming the weights and any error inside the summary check are one-line failures
+    (_weights 56, verify_content 232)."""
+    from certify.check import verify as V
+    from certify.model.scheme import Scheme
+    path = fg.write(genuine, tmp_path)
+
+    def scheme_error(self, N):
+        raise SchemeError("no weights today")
+    with monkeypatch.context() as m:
+        m.setattr(Scheme, "weights", scheme_error)
+        with pytest.raises(CheckFailure) as info:
+            verify_file(path)
+    assert str(info.value) == "scheme: no weights today"
+
+    def crash(content, results):
+        raise ValueError("z" * 200)
+    monkeypatch.setattr(V, "check_spectrum_summary", crash)
+    with pytest.raises(CheckFailure) as info:
+        verify_file(path)
+    assert str(info.value) == f"summary: malformed (ValueError: {'z' * 120})"
