@@ -504,9 +504,9 @@ def test_recorded_value_labels_are_exactly_the_replayed_ones():
     with pytest.raises(CheckFailure) as info:
         _table3(r, "2.a", extra)
     assert str(info.value) == "claim 2.a: values not replayed: ['x0', 'x1', 'x2', 'x3']"
-    r = _Table3(7, [h] * 7)
+    r = _Table3(8, [h] * 8)
     with pytest.raises(CheckFailure) as info:
-        _table3(r, "3.a", {"A_0": h})
+        _table3(r, "3.a", {"A_0": h})                     # A_2 .. A_6 missing: four are named
     assert str(info.value) == "claim 3.a: values missing: ['A_2', 'A_3', 'A_4', 'A_5']"
     with pytest.raises(CheckFailure) as info:
         _table3(r, "3.a", [h])
@@ -551,6 +551,7 @@ def _rejection_at(doc, edit, tmp_path, folder):
     # verify_file: what is read before the replay is named (mutants 8, 18, 23, 26, 31, 38, 42)
     (_set("N", "6"), "deng-ma", "N: expected an integer, found str"),
     (_set("scheme", []), "deng-ma", "scheme: expected an object, found list"),
+    (_set("scheme", {}), "deng-ma", "scheme: missing 'name'"),                                 # 27
     (_set("scheme", "name", "x" * 65), "x", "scheme name: a string of 65 characters exceeds the limit 64"),
     (_set("scheme", "name", 5), "x", "scheme name: expected a string, found int"),
     # verify_content: the depth caps (212, 215, 219, 224)
