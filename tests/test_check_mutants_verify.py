@@ -1,9 +1,12 @@
-"""Tests written to kill the mutants of certify/check/verify.py (and replay.py) that survived a mutmut 3.8.1 run
+"""Tests written to kill the mutants of certify/check/verify.py, replay.py and pool.py that survived a mutmut 3.8.1 run
 (issue 13; docs/mutation-testing.md lists the run and the mutants shown equivalent).
 
 Each forgery is a genuine certificate of the archive with one datum changed and re-hashed (tests/forgery.py),
 so only the replay can catch it; it must be rejected with the whole one-line message that names the datum.
-The comment of each test names the mutants it kills.
+The comment of each test names the mutants it kills: mutmut's numbers of run 2 (commit e508897) for
+verify.py and replay.py, except the tests of the summary, the regularity hypotheses, the scheme-file note,
+the verbose words and the FAIL line names, written first, whose numbers are those of run 1 (commit 56b2a60,
+an earlier verify.py); pool.py's numbers are those of run 1.
 """
 
 import copy
