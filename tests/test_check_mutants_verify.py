@@ -596,3 +596,37 @@ def test_errors_of_the_scheme_and_summary_steps_are_named(genuine, tmp_path, mon
     with pytest.raises(CheckFailure) as info:
         verify_file(path)
     assert str(info.value) == f"summary: malformed (ValueError: {'z' * 120})"
+
+
+# ------------------------------------------------------------------ a negative certificate (regularity skipped)
+
+@pytest.fixture(scope="module")
+def negative(tmp_path_factory):
+    """The honest certificate of the divergent N = 6 variant: convergence fails, the claims of the characteristic
+    map are skipped, and its 'jacobian' record only names the depth cap."""
+    root = tmp_path_factory.mktemp("negative")
+    scheme = fg.divergent_scheme(root)
+    assert main(["--scheme", str(scheme), "--N", "6", "--out", str(root / "out")]) == 1
+    doc = fg.load("divergent", 6, root / "out")
+    assert set(doc["certificate"]["jacobian"]) == {"max_depth_option", "skipped"}
+    return doc
+
+
+@pytest.mark.parametrize("edit, expected", [
+    (_set("jacobian", []), "jacobian: expected an object, found list"),                  # 190, 198, 199
+    (_set("jacobian", {}), "jacobian: missing 'max_depth_option'"),                      # 193, 194
+    (_set("jacobian", "max_depth_option", "x" * 30),                                     # 213
+     f"jacobian: max_depth_option {'x' * 20} is not options.max_depth 10"),
+])
+def test_jacobian_record_of_a_negative_certificate_is_still_read(negative, tmp_path, edit, expected):
+    """Where the claim 'jacobian' is skipped, its record is still validated, by name (verify_content mutants)."""
+    assert _rejection(negative, edit, tmp_path) == expected
+
+
+def test_negative_certificate_with_depth_cap_zero_verifies(negative, tmp_path):
+    """No quadtree is followed when Condition 5.a is skipped, so the depth cap 0 is met (verify_content 221:
+    a default depth of 1)."""
+    def edit(content):
+        content["options"]["max_depth"] = content["jacobian"]["max_depth_option"] = 0
+    path = fg.write(fg.forge(negative, edit), tmp_path)
+    assert verify_file(path).summary["certified"] is False
