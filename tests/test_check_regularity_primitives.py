@@ -712,3 +712,64 @@ def test_int_net_bounds_and_types():
         rr._int_net(net[:5], "net")
     with pytest.raises(CheckFailure, match="7 entries, 6 required"):
         rr._int_net([row + [0] for row in net], "net")
+
+
+# ------------------------------------------------------------------ the net points' integer enclosures
+# (mutmut survivors of _point_grid / _int_box / _point_intervals: these boxes feed the Condition 5.a walk)
+
+box = st.tuples(st.integers(-2 ** 70, 2 ** 70), st.integers(0, 2 ** 40))
+
+
+@settings(max_examples=400, deadline=None)
+@given(st.lists(box, min_size=4, max_size=4), st.lists(st.fractions(0, 1), min_size=4, max_size=4),
+       st.sampled_from([64, 96, 128]))
+def test_point_grid_contains_every_product(boxes, ts, prec):
+    """Re and Im of (a + ib)(c + id) for a, b, c, d anywhere in their boxes (units 2^-prec) lie in the
+    returned integer intervals (units 2^-Q_BITS): the corners and random interior points."""
+    (a0, wa), (b0, wb), (c0, wc), (d0, wd) = boxes
+    v_box, zeta = (a0, a0 + wa, b0, b0 + wb), (c0, c0 + wc, d0, d0 + wd)
+    re, im = rr._point_grid(v_box, zeta, prec)
+    assert re[0] <= re[1] and im[0] <= im[1]
+    scale = Fraction(1 << Q_BITS, 1 << (2 * prec))
+    pick = lambda lo, w, t: lo + w * t
+    for corner in range(16):
+        a, b, c, d = (pick(lo, w, (corner >> k) & 1) for k, (lo, w) in enumerate(boxes))
+        assert re[0] <= (a * c - b * d) * scale <= re[1] and im[0] <= (a * d + b * c) * scale <= im[1]
+    a, b, c, d = (pick(lo, w, t) for (lo, w), t in zip(boxes, ts))
+    assert re[0] <= (a * c - b * d) * scale <= re[1] and im[0] <= (a * d + b * c) * scale <= im[1]
+
+
+@settings(max_examples=300, deadline=None)
+@given(st.integers(-2 ** 90, 2 ** 90), st.integers(0, 2 ** 30), st.integers(-2 ** 90, 2 ** 90),
+       st.integers(0, 2 ** 30), st.integers(1, 2 ** 40))
+def test_int_box_rounds_outward(re_lo, re_w, im_lo, im_w, D):
+    lo, hi, jlo, jhi = rr._int_box((re_lo, re_lo + re_w, im_lo, im_lo + im_w, D))
+    assert lo <= Fraction(re_lo, D) < lo + 1 and hi - 1 < Fraction(re_lo + re_w, D) <= hi
+    assert jlo <= Fraction(im_lo, D) < jlo + 1 and jhi - 1 < Fraction(im_lo + im_w, D) <= jhi
+
+
+@pytest.mark.parametrize("scheme,N", [("deng-ma", 7), ("novara-romani", 6), ("li-ma-bao", 5)])
+def test_point_intervals_contain_the_exact_net_points(scheme, N):
+    """For a genuine certificate's exact eigenvector, every net point omega^k v_idx of the 24 checks lies
+    in the checker's intervals (decided exactly by _coordinate_in), each at most 2 units wide."""
+    import json
+    from pathlib import Path
+    from certify.check.replay import Replay
+    from certify.model.nets import CHECKS, net_layout
+    from certify.model.scheme import load_scheme
+    path = Path(__file__).resolve().parent.parent / "certificates" / scheme / f"N{N:03d}.json"
+    content = json.loads(path.read_text())["certificate"]
+    r = Replay(content, load_scheme(scheme).weights(N))
+    eig = rr._eigenvector(r)
+    F, unit = r.F, Fraction(1, 1 << Q_BITS)
+    seen = 0
+    for (a, b), _ in CHECKS:
+        for row in net_layout(a, b):
+            for k, idx in row:
+                got = rr._point_intervals(r, eig, (k, idx))
+                exact = F.zeta(F.M // N * k) * eig.values[idx - 1] if idx else F.zero
+                for part, coord in (("re", "x"), ("im", "y")):
+                    lo, hi = got[coord]
+                    assert hi - lo <= 2 and rr._coordinate_in(exact, part, lo * unit, hi * unit)
+                seen += 1
+    assert seen == 24 * 36
