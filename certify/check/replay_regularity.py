@@ -231,45 +231,34 @@ def net_passes(lo, hi):
     """Condition 5.a (i)-(iii) (NOTES section 3) for every net in the integer box [lo, hi].
 
     Interval bounds: s = 2 z[m][n] - z[m][n-1] - z[m][n+1] lies in [s_lo, s_hi], so
-    c_m = max_n |s| lies in [max(0, max s_lo, -min s_hi), max(max s_hi, -min s_lo)]; the
-    differences z[m+1][n] - z[m][n] (n = 2, 3) likewise, then Delta = max and delta = min.
-    Each inequality must hold for the worst endpoints; a ratio needs num > 0 and den > 0.
-    With (i) and delta_lo[m] > 0 proven for m = 0..4 ((i) implies it when lo <= hi, as c_hi >= 0),
-    every numerator and denominator below has a positive lower end: (ii)'s numerator is (i)'s
-    margin at m + 1, (iii)'s denominator (i)'s margin at m, and (ii)'s denominator and (iii)'s
-    numerator are 4 Delta_lo >= 4 delta_lo > 0 plus terms c_lo >= 0; so only the K comparisons
-    remain (:func:`_le_K`, written out in the loop).
+    c_m = max_n |s| <= c_hi = max(max s_hi, -min s_lo); the differences z[m+1][n] - z[m][n] (n = 2, 3)
+    likewise, then Delta = max and delta = min.  With P_m = 4 delta_m - c_{m+1} - c_m (the margin of
+    (i)) and Q_m = 4 Delta_m + c_{m+1} + c_m, (ii) at m is P_{m+1} / Q_m and (iii) at m is
+    Q_{m+1} / P_m.  Checked, for the worst ends: (i) with delta_lo > 0 (so P_lo >= 1 and every ratio
+    below has positive terms), (ii) >= 1/K and (iii) <= K.  The other two inequalities follow for every
+    net of the box: P_m <= Q_m and P_{m+1} <= Q_{m+1} give (ii) <= (iii), so (ii) <= (iii) <= K and
+    (iii) >= (ii) >= 1/K (docs/mutation-testing.md, run 3); the paper's four ratio bounds hold.
     """
-    c_lo, c_hi, l2, l3, h2, h3 = [], [], [], [], [], []
+    c_hi, l2, l3, h2, h3 = [], [], [], [], []
     for (L0, L1, L2, L3, L4, L5), (H0, H1, H2, H3, H4, H5) in zip(lo, hi):
-        a1, b1 = 2 * L1 - H0 - H2, 2 * H1 - L0 - L2
-        a2, b2 = 2 * L2 - H1 - H3, 2 * H2 - L1 - L3
-        a3, b3 = 2 * L3 - H2 - H4, 2 * H3 - L2 - L4
-        a4, b4 = 2 * L4 - H3 - H5, 2 * H4 - L3 - L5
-        c_hi.append(max(b1, b2, b3, b4, -a1, -a2, -a3, -a4))
-        c_lo.append(max(0, a1, a2, a3, a4, -b1, -b2, -b3, -b4))
+        c_hi.append(max(2 * H1 - L0 - L2, 2 * H2 - L1 - L3, 2 * H3 - L2 - L4, 2 * H4 - L3 - L5,
+                        H0 + H2 - 2 * L1, H1 + H3 - 2 * L2, H2 + H4 - 2 * L3, H3 + H5 - 2 * L4))
         l2.append(L2)
         l3.append(L3)
         h2.append(H2)
         h3.append(H3)
-    # per m = 0..4, with S = c_hi[m+1] + c_hi[m], T = c_lo[m+1] + c_lo[m]: P = 4 delta - (S, T) (the margin of
-    # (i); lower, upper end) and Q = 4 Delta + (T, S); (ii) at m is P[m+1] / Q[m], (iii) at m is Q[m+1] / P[m]
-    P_lo, P_hi, Q_lo, Q_hi = [], [], [], []
+    P_lo, Q_hi = [], []                  # per m = 0..4, with S = c_hi[m+1] + c_hi[m]
     for m in range(5):
         a2, a3 = l2[m + 1] - h2[m], l3[m + 1] - h3[m]      # lower bounds of the differences
-        b2, b3 = h2[m + 1] - l2[m], h3[m + 1] - l3[m]      # upper bounds
-        low, high = (a2, a3) if a2 < a3 else (a3, a2)      # delta_lo, Delta_lo
+        low = a2 if a2 < a3 else a3                        # delta_lo
         S = c_hi[m + 1] + c_hi[m]
         if not (S < 4 * low and low > 0):                  # (i), and delta_lo > 0
             return False
-        T = c_lo[m + 1] + c_lo[m]
-        low_b, high_b = (b2, b3) if b2 < b3 else (b3, b2)  # delta_hi, Delta_hi
+        b2, b3 = h2[m + 1] - l2[m], h3[m + 1] - l3[m]      # upper bounds
         P_lo.append(4 * low - S)
-        P_hi.append(4 * low_b - T)
-        Q_lo.append(4 * high + T)
-        Q_hi.append(4 * high_b + S)
-    for m in range(4):                   # 1/K <= (ii) <= K and 1/K <= (iii) <= K at the worst ends
-        for a, b in ((Q_hi[m], P_lo[m + 1]), (P_hi[m + 1], Q_lo[m]), (P_hi[m], Q_lo[m + 1]), (Q_hi[m + 1], P_lo[m])):
+        Q_hi.append(4 * (b2 if b2 > b3 else b3) + S)       # 4 Delta_hi + S
+    for m in range(4):                   # (ii) >= 1/K: Q_m <= K P_{m+1};  (iii) <= K: Q_{m+1} <= K P_m
+        for a, b in ((Q_hi[m], P_lo[m + 1]), (Q_hi[m + 1], P_lo[m])):
             d = a - 3 * b                                              # a <= K b, as _le_K
             if d > 0 and d * d > 8 * b * b:
                 return False
