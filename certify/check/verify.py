@@ -370,8 +370,15 @@ def try_verify(path, schemes_dir=None, log=None, scheme_file=None, strict=False)
     """(VerifyResult, None) if the certificate replays, else (None, the one-line reason).
 
     Never raises (fail closed): whatever goes wrong while checking this file is its reason."""
+    return _fail_closed(verify_file, path, schemes_dir, log, scheme_file, strict)
+
+
+def _fail_closed(check, *args):
+    """(check(*args), None), or (None, the one-line reason) for anything it raises but an interrupt:
+    a CheckFailure's message, or the type and text of any other exception (MemoryError,
+    RecursionError, ...)."""
     try:
-        return verify_file(path, schemes_dir, log, scheme_file, strict), None
+        return check(*args), None
     except CheckFailure as exc:
         return None, str(exc)
     except KeyboardInterrupt:
@@ -396,15 +403,10 @@ def _verify_one(task):
 
 def _verify_threshold_one(path):
     """(ok, [line]) for the threshold certificate, fail closed like :func:`try_verify`."""
-    try:
-        line = verify_threshold_file(path).line()
-        return True, [f"OK   condition4 threshold {path}: {line.removeprefix('OK ')}"]
-    except CheckFailure as exc:
-        return False, [f"FAIL condition4 threshold {path}: {exc}"]
-    except KeyboardInterrupt:
-        raise
-    except BaseException as exc:
-        return False, [f"FAIL condition4 threshold {path}: checker error ({type(exc).__name__}: {str(exc)[:120]})"]
+    res, why = _fail_closed(verify_threshold_file, path)
+    if res is None:
+        return False, [f"FAIL condition4 threshold {path}: {why}"]
+    return True, [f"OK   condition4 threshold {path}: {res.line().removeprefix('OK ')}"]
 
 
 def _who(path):
