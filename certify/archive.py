@@ -8,13 +8,13 @@ never other files below ``--out``.
 
 from pathlib import Path
 
-from .certificate import write_atomic_text
+from .certificate import certificate_path, write_atomic_text
 from .check.envelope import read_envelope
 from .check.errors import CheckFailure
 from .encode import exact
 from .model.scheme import NAME_PATTERN
 
-__all__ = ["existing_certificate", "weight_changes", "write_index", "index_markdown", "remove_stale_temporaries"]
+__all__ = ["existing_certificate", "weight_changes", "known_rows", "write_index", "index_markdown", "remove_stale_temporaries"]
 
 
 def existing_certificate(path):
@@ -77,10 +77,29 @@ def index_markdown(files, where="this folder", cache=None):
     return "\n".join(head) + "\n" + render(rows, "md") + "".join(line + "\n" for line in unreadable)
 
 
-def write_index(out_dir, scheme_names):
+def known_rows(out_dir, written):
+    """The index rows of certificates this run wrote, from their summaries in memory: ``written`` is
+    [(scheme name, N, summary)]; returns {path: row} for the ``cache`` of :func:`index_markdown`.
+
+    The row of a file is :func:`certify.report.row_of`, which reads only the content's summary; the
+    written file holds exactly that summary (the worker encoded the same dict), so the row is the
+    same, without reading and re-hashing the file a second time."""
+    from .report import InputError, _row
+    out = {}
+    for name, N, summary in written:
+        path = certificate_path(out_dir, name, N)
+        try:
+            out[path] = _row({"summary": summary}, path)
+        except InputError:
+            continue                # not expected for a summary this run made; the file is read then
+    return out
+
+
+def write_index(out_dir, scheme_names, known=None):
     """INDEX.md in each written scheme folder, and one for out_dir over its scheme folders (the
-    sub-folders named by a safe scheme name; nothing else below out_dir is read)."""
-    out_dir, cache = Path(out_dir), {}
+    sub-folders named by a safe scheme name; nothing else below out_dir is read).  ``known``
+    (:func:`known_rows`) gives the rows of files written by this run, which are then not read again."""
+    out_dir, cache = Path(out_dir), dict(known or {})
     for name in scheme_names:
         folder = out_dir / name
         if folder.is_dir():

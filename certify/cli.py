@@ -24,7 +24,7 @@ import time
 from pathlib import Path
 
 from . import __version__
-from .archive import existing_certificate, remove_stale_temporaries, weight_changes, write_index
+from .archive import existing_certificate, known_rows, remove_stale_temporaries, weight_changes, write_index
 from .regularity import DEFAULT_MAX_NETS
 from .certificate import build_certificate, certificate_path, certificate_text, write_atomic_text
 from .check.errors import CheckFailure
@@ -296,7 +296,8 @@ def run_valences(schemes, valences, out, jobs=1, max_depth=10, force=False, prog
             computed += how == "computed"
             progress.step(name, N, summary, seconds, how == "replayed")
     if computed:
-        write_index(out, sorted({name for name, _, _, _, how in rows if how == "computed"}))
+        written = [(name, N, summary) for name, N, summary, _, how in rows if how == "computed"]
+        write_index(out, sorted({name for name, _, _ in written}), known_rows(out, written))
     rows.sort(key=lambda r: (r[0], r[1]))
     return rows, notes, errors, computed, time.perf_counter() - t0
 

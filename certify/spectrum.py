@@ -52,6 +52,7 @@ r < t and |c|^2 < (t - r)^2, and outside |z| < t iff |c|^2 >= (t + r)^2 (dyadic 
 (True, 6)
 """
 
+from collections.abc import Sequence
 from dataclasses import dataclass, field as dc_field
 from fractions import Fraction
 from functools import lru_cache
@@ -594,13 +595,32 @@ class BlockSpectrum:
 
     def conjugate(self, nu, reason):
         out = BlockSpectrum(self.N, nu, self.field, self.pieces, self.piece_deps,
-                            [poly_conj(p) for p in self.piece_charpolys],
+                            _ConjugatePolys(self.piece_charpolys),
                             [r.conjugate() for r in self.exact_roots],
                             [ConjFactor(f) for f in self.factors], self.centre_row_zero,
                             None, self.nu, reason)
         out.jordan = {mu: dict(data, derived_from=self.nu) for mu, data in self.jordan.items()}
         out.certificates = self.certificates
         return out
+
+
+class _ConjugatePolys(Sequence):
+    """The conjugates of a list of exact polynomials, each formed when first read (a derived block's
+    piece polynomials are not needed by the analysis nor recorded, only kept for callers)."""
+
+    def __init__(self, polys):
+        self._polys, self._done = polys, {}
+
+    def __len__(self):
+        return len(self._polys)
+
+    def __getitem__(self, k):
+        if isinstance(k, slice):
+            return [self[i] for i in range(len(self))[k]]
+        k = range(len(self))[k]
+        if k not in self._done:
+            self._done[k] = poly_conj(self._polys[k])
+        return self._done[k]
 
 
 def _value_key(v):
@@ -1330,48 +1350,54 @@ class _Encoder:
         return [self(c) for c in p]
 
 
+def _factor_entry(f, enc, derived):
+    """The record of one ball factor: its exact coefficients (a source block only: a derived block's are
+    its source's, conjugated), and its discs as exact dyadic balls."""
+    fd = {"degree": f.degree, "multiplicity": f.multiplicity, "sources": f.sources, "prec": f.prec,
+          "real_coefficients": f.real_coefficients, "discs_disjoint": f.ok, "discs": []}
+    if not derived:
+        fd["coeffs"] = enc.poly(f.coeffs)
+    if not f.ok:
+        fd["reason"] = f.reason
+        return fd
+    for i, (c, r) in enumerate(f.discs()):
+        with ctx.workprec(max(f.prec, 64) + 8):
+            z = _acb_exact(c)
+            rr = arb(fmpq(r.numerator, r.denominator))
+        fd["discs"].append({"centre": cball(z), "radius": ball(rr),
+                            "modulus_upper": decimal_up(f.modulus_upper(i)),
+                            "real_proven": bool(f.is_real_root(i)) if c[1] == 0 else False})
+    return fd
+
+
+def _block_entry(s, enc, per_nu_max):
+    """The record of one block.  A derived block keeps its eigenvalues; its pieces, certificates and
+    factor coefficients are its source's (conjugated), so they are neither encoded nor recorded."""
+    derived = s.derived_from is not None
+    entry = {
+        "nu": s.nu,
+        "derived": derived,
+        "derived_from": s.derived_from,
+        "derivation": s.derivation,
+        "exact_roots": [{"value": enc(r.value), "value_str": _exact_str(r.value), "multiplicity": r.multiplicity,
+                         "by_piece": {str(k): m for k, m in sorted(r.by_piece.items())}} for r in s.exact_roots],
+        "factors": [_factor_entry(f, enc, derived) for f in s.factors],
+        "multiplicity_total": s.total_multiplicity(),
+        "max_other_modulus": per_nu_max.get(s.nu, "0"),
+        "jordan": s.jordan,
+    }
+    if not derived:
+        entry["pieces"] = [{"indices": p, "label": _label(p), "charpoly": enc.poly(s.piece_charpolys[k])}
+                           for k, p in enumerate(s.pieces)]
+        entry["centre_row_zero"] = s.centre_row_zero
+        entry["certificates"] = s.certificates
+    return entry
+
+
 def _data(weights, spectra, an, per_nu_max, real):
     N = weights.N
     enc = _Encoder()
-    blocks = []
-    for s in spectra:
-        entry = {
-            "nu": s.nu,
-            "derived": s.derived_from is not None,
-            "derived_from": s.derived_from,
-            "derivation": s.derivation,
-            "pieces": [{"indices": p, "label": _label(p), "charpoly": enc.poly(s.piece_charpolys[k])}
-                       for k, p in enumerate(s.pieces)],
-            "centre_row_zero": s.centre_row_zero,
-            "exact_roots": [{"value": enc(r.value), "value_str": _exact_str(r.value), "multiplicity": r.multiplicity,
-                             "by_piece": {str(k): m for k, m in sorted(r.by_piece.items())}} for r in s.exact_roots],
-            "factors": [],
-            "multiplicity_total": s.total_multiplicity(),
-            "max_other_modulus": per_nu_max.get(s.nu, "0"),
-            "jordan": s.jordan,
-            "certificates": s.certificates,
-        }
-        for f in s.factors:
-            fd = {"coeffs": enc.poly(f.coeffs), "degree": f.degree, "multiplicity": f.multiplicity,
-                  "sources": f.sources, "prec": f.prec, "real_coefficients": f.real_coefficients,
-                  "discs_disjoint": f.ok, "discs": []}
-            if f.ok:
-                for i, (c, r) in enumerate(f.discs()):
-                    with ctx.workprec(max(f.prec, 64) + 8):
-                        z = _acb_exact(c)
-                        rr = arb(fmpq(r.numerator, r.denominator))
-                    fd["discs"].append({"centre": cball(z), "radius": ball(rr),
-                                        "modulus_upper": decimal_up(f.modulus_upper(i)),
-                                        "real_proven": bool(f.is_real_root(i)) if c[1] == 0 else False})
-            else:
-                fd["reason"] = f.reason
-            entry["factors"].append(fd)
-        if s.derived_from is not None:   # a derived block keeps its eigenvalues; the rest is its source's
-            for key in ("pieces", "certificates", "centre_row_zero"):
-                del entry[key]
-            for fd in entry["factors"]:
-                del fd["coeffs"]
-        blocks.append(entry)
+    blocks = [_block_entry(s, enc, per_nu_max) for s in spectra]
     return {
         "N": N, "field_M": weights.field.M, "block_size": 43,
         "eigenvalue_count": 42 * N + 1,
