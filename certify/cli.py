@@ -16,6 +16,8 @@ one-line error; for a valence whose weights cannot be evaluated the other valenc
 """
 
 import argparse
+import contextlib
+import gc
 import json
 import signal
 import sys
@@ -32,6 +34,7 @@ from .check.verify import MAX_DEPTH_OPTION, MAX_NETS_OPTION, collect, verify_con
 from .executor import (ExecutorError, ExecutorSpec, Lost, check_available, map_unordered, open_executor,
                        parse_executor)
 from .frontier import FrontierError
+from .model.numtheory import prime_factors
 from .model.scheme import MAX_VALENCE, SchemeError, available_schemes, load_scheme, scheme_from_data
 
 __all__ = ["main", "parse_valences", "format_table", "run_valences"]
@@ -93,7 +96,8 @@ def _certify(scheme, N, max_depth, max_nets, existing):
 
 
 def _work(task):
-    """('computed' | 'replayed', scheme name, N, summary, seconds, claims) for one valence.
+    """('computed' | 'replayed', scheme name, N, summary, seconds, claims) for one valence, or
+    ('error', scheme name, N, message) if its weights cannot be evaluated (nothing is written).
 
     The local executor: the worker reads the existing certificate and writes the new one itself
     (atomically, :func:`certify.certificate.write_atomic_text`)."""
@@ -101,7 +105,10 @@ def _work(task):
     scheme = _scheme_of(path)
     target = certificate_path(out_dir, scheme.name, N)
     existing = existing_certificate(target) if kind == "replay" else None
-    how, summary, seconds, claims, text = _certify(scheme, N, max_depth, max_nets, existing)
+    try:
+        how, summary, seconds, claims, text = _certify(scheme, N, max_depth, max_nets, existing)
+    except SchemeError as exc:      # the weights at N do not evaluate (see _plan): nothing is written
+        return "error", scheme.name, N, str(exc)
     if text is not None:
         write_atomic_text(target, text)
     return how, scheme.name, N, summary, seconds, claims
@@ -122,7 +129,10 @@ def _work_remote(payload):
     mid-task leaves no file at all."""
     path, data, N, max_depth, max_nets, existing = payload
     scheme = scheme_from_data(data, path)
-    how, summary, seconds, claims, text = _certify(scheme, N, max_depth, max_nets, existing)
+    try:
+        how, summary, seconds, claims, text = _certify(scheme, N, max_depth, max_nets, existing)
+    except SchemeError as exc:
+        return "error", scheme.name, N, str(exc)
     return how, scheme.name, N, summary, seconds, claims, text
 
 
@@ -132,6 +142,18 @@ class Progress:
     def __init__(self, total, stream=None):
         self.total, self.done, self.stream = total, 0, stream
         self.tty = stream is not None and stream.isatty()
+
+    def skip(self, name, N):
+        """A valence whose weights could not be evaluated (its error is printed at the end)."""
+        self.done += 1
+        if self.stream is None:
+            return
+        if self.tty:
+            self.stream.write(f"\r{self.done}/{self.total} {name} N={N}: weights not evaluated\033[K"
+                              + ("\n" if self.done == self.total else ""))
+        else:
+            self.stream.write(f"{self.done}/{self.total} {name} N={N}: weights not evaluated (valence skipped)\n")
+        self.stream.flush()
 
     def step(self, name, N, summary, seconds, replayed):
         self.done += 1
@@ -213,6 +235,7 @@ def _plan(schemes, valences, args, notes, errors):
     definition (unless --force)."""
     tasks = []
     for scheme in schemes:
+        first = True
         for N in valences:
             if N == 4 and 4 not in scheme.explicit_valences():
                 notes.append(f"{scheme.name}: N = 4 is the regular valence; skipped")
@@ -220,11 +243,16 @@ def _plan(schemes, valences, args, notes, errors):
             if not scheme.defines(N):
                 notes.append(f"{scheme.name}: no weights for N = {N}; skipped")
                 continue
-            try:
-                degree = scheme.weights(N).field.degree   # a bad weight is found here, before any file is written
-            except SchemeError as exc:
-                errors.append(str(exc))
-                continue
+            if first:
+                # the first valence's weights here, before any file is written (an error in a weight of
+                # every valence stops the scheme now); the others' in the workers that certify them (once,
+                # in parallel), where a SchemeError skips that valence (:func:`_work`)
+                try:
+                    scheme.weights(N)
+                except SchemeError as exc:
+                    errors.append(str(exc))
+                    continue
+                first = False
             path = certificate_path(args.out, scheme.name, N)
             existing = None if args.force else existing_certificate(path)
             kind = "compute"
@@ -234,8 +262,17 @@ def _plan(schemes, valences, args, notes, errors):
                 if (existing.get("tool", {}).get("version") == __version__ and existing.get("N") == N
                         and existing.get("options") == {"max_depth": args.max_depth, "max_nets": args.max_nets}):
                     kind = "replay"
-            tasks.append((degree * N, (kind, scheme.path, N, args.max_depth, args.max_nets, args.out)))
+            tasks.append((_cost(N), (kind, scheme.path, N, args.max_depth, args.max_nets, args.out)))
     return [task for _, task in sorted(tasks, key=lambda t: -t[0])]   # costly valences first: balanced jobs
+
+
+def _cost(N):
+    """An estimate of a valence's cost for ordering the tasks only: N blocks over a field of degree
+    about phi(N) (the weights' field Q(zeta_M) has N | M)."""
+    phi = N
+    for q in prime_factors(N):
+        phi = phi // q * (q - 1)
+    return N * phi
 
 
 def _overwrite_message(path, existing, scheme, N):
@@ -260,6 +297,27 @@ def _prepare_folders(schemes, out, need_write):
         remove_stale_temporaries(folder)
 
 
+GC_THRESHOLD = (50_000, 20, 100)
+"""The garbage collector's thresholds while valences are certified (Python's default is (700, 10, 10)).
+The exact arithmetic allocates millions of short-lived acyclic objects, which reference counting frees;
+the default makes the collector scan the young generation every 700 allocations for cycles that are
+rare here (about 6 % of the producer's time).  Speed only: no result depends on it."""
+
+
+@contextlib.contextmanager
+def _fewer_collections():
+    """GC_THRESHOLD during the run (inherited by the forked workers), the objects made so far frozen
+    (never scanned again, nor copied by the workers' collections); both restored afterwards."""
+    old = gc.get_threshold()
+    gc.freeze()
+    gc.set_threshold(*GC_THRESHOLD)
+    try:
+        yield
+    finally:
+        gc.set_threshold(*old)
+        gc.unfreeze()
+
+
 def run_valences(schemes, valences, out, jobs=1, max_depth=10, force=False, progress_stream=None,
                  executor="local", max_nets=DEFAULT_MAX_NETS):
     """Certify (or replay) every valence of every scheme into ``out``; returns (rows, notes, errors,
@@ -280,7 +338,7 @@ def run_valences(schemes, valences, out, jobs=1, max_depth=10, force=False, prog
     _prepare_folders(schemes, out, any(t[0] == "compute" for t in tasks))
     progress = Progress(len(tasks), progress_stream)
     rows, computed = [], 0
-    with open_executor(spec) as client:
+    with _fewer_collections(), open_executor(spec) as client:
         t0 = time.perf_counter()       # the executor's start-up (a Dask cluster: seconds) is not counted
         fn = _work if spec.local else _work_remote
         for i, outcome in map_unordered(fn, tasks, spec, client, ship=_ship_valence,
@@ -288,6 +346,11 @@ def run_valences(schemes, valences, out, jobs=1, max_depth=10, force=False, prog
             if isinstance(outcome, Lost):
                 _, path, N, *_ = tasks[i]
                 errors.append(f"{_scheme_of(path).name} N={N}: {outcome.reason}; no certificate written")
+                continue
+            if outcome[0] == "error":                    # the weights of this valence do not evaluate
+                _, name, N, message = outcome
+                errors.append(message)
+                progress.skip(name, N)
                 continue
             how, name, N, summary, seconds, claims, *text = outcome
             if text and text[0] is not None:            # Dask: the client writes what the worker computed
