@@ -31,12 +31,20 @@ from .spectrum import analyse_spectrum
 __all__ = ["build_certificate", "certificate_text", "write_atomic_text", "write_atomic_bytes", "certificate_path"]
 
 
+_PLAIN = (bool, int, str, type(None))
+
+
 def _encode_value(v):
-    if isinstance(v, dict):
+    """A claim's values as JSON data: mappings with string keys, lists, plain scalars, and every other
+    number exactly (:func:`certify.encode.exact`)."""
+    t = type(v)
+    if t is str or t is int or t is bool or v is None:      # the common cases first (exact types)
+        return v
+    if t is dict or isinstance(v, dict):
         return {str(k): _encode_value(x) for k, x in v.items()}
-    if isinstance(v, (list, tuple)):
+    if t is list or t is tuple or isinstance(v, (list, tuple)):
         return [_encode_value(x) for x in v]
-    if isinstance(v, (bool, int, str)) or v is None:
+    if isinstance(v, _PLAIN):
         return v
     return exact(v)
 

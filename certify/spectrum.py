@@ -65,7 +65,7 @@ from .model.blocks import dependency_pieces
 from .check.decisions import (bounded_curvature_verdict, c1_spectrum_verdict, convergence_verdict,
                               required_eta_indices)
 from .conditions import Claim, condition_name, reality_claim, table3
-from .encode import ball, cball, exact
+from .encode import ball, exact
 from .model.numtheory import is_prime, prime_factors
 from .model.poly import (dot, element, poly_conj, poly_deg, poly_deriv, poly_div_exact, poly_divmod, poly_eval,
                          poly_gcd, poly_monic, poly_mul, poly_sub)
@@ -240,18 +240,22 @@ def modular_squarefree(f):
 # Exact helpers
 # ------------------------------------------------------------------------------------------
 def _arb_to_fraction(x):
+    """The midpoint of an arb, exactly, as a Fraction (m 2^e)."""
     m, e = x.mid().man_exp()
     m, e = int(m), int(e)
-    return Fraction(m) * Fraction(2) ** e if e >= 0 else Fraction(m, 2 ** (-e))
+    return Fraction(m << e) if e >= 0 else Fraction(m, 1 << -e)
 
 
 def _round_up_dyadic(q, bits=40):
-    """A dyadic number >= q (q >= 0 a Fraction) with at most `bits` significant bits."""
+    """A dyadic number >= q (q >= 0 a Fraction) with at most `bits` significant bits:
+    ceil(q / 2^e) 2^e with e = bitlength(numerator) - bitlength(denominator) - bits, in integers."""
     if q <= 0:
         return Fraction(0)
-    e = q.numerator.bit_length() - q.denominator.bit_length() - bits
-    scaled = q / Fraction(2) ** e
-    return Fraction(ceil(scaled)) * Fraction(2) ** e
+    num, den = q.numerator, q.denominator
+    e = num.bit_length() - den.bit_length() - bits
+    if e >= 0:
+        return Fraction(-(-num // (den << e)) << e)
+    return Fraction(-(-(num << -e) // den), 1 << -e)
 
 
 def decimal_up(q, digits=12):
@@ -374,13 +378,20 @@ def smith_discs(coeffs, prec, real_coefficients=False):
                 return centres, [None] * d, False
             bound = (val.abs_upper() * d / low).upper()
             radii.append(_round_up_dyadic(_arb_to_fraction(bound)))
-    disjoint = True
-    for i in range(d):
-        for j in range(i + 1, d):
-            dx, dy = centres[i][0] - centres[j][0], centres[i][1] - centres[j][1]
-            if not (radii[i] + radii[j]) ** 2 < dx * dx + dy * dy:
-                disjoint = False
-    return centres, radii, disjoint
+    return centres, radii, _pairwise_disjoint(centres, radii)
+
+
+def _pairwise_disjoint(centres, radii):
+    """(r_i + r_j)^2 < |c_i - c_j|^2 for every pair: the closed discs are pairwise disjoint (exact, in
+    flint's rationals)."""
+    cs = [(_fmpq(a), _fmpq(b)) for a, b in centres]
+    rs = [_fmpq(r) for r in radii]
+    for i in range(len(cs)):
+        for j in range(i + 1, len(cs)):
+            dx, dy = cs[i][0] - cs[j][0], cs[i][1] - cs[j][1]
+            if not (rs[i] + rs[j]) ** 2 < dx * dx + dy * dy:
+                return False
+    return True
 
 
 @dataclass
@@ -409,7 +420,7 @@ class BallFactor:
         self.prec = None
         self.centres, self.radii, self.ok = [], [], False
         self.reason = ""
-        self._real_cache = {}
+        self._real_cache, self._modulus_cache = {}, {}
         self.tried = max_prec
         self._isolate(START_PREC)
 
@@ -424,7 +435,7 @@ class BallFactor:
             if ok:
                 self.centres, self.radii, self.ok, self.reason = centres, radii, True, ""
                 self.prec = prec
-                self._real_cache = {}
+                self._real_cache, self._modulus_cache = {}, {}
                 return True
             prec *= 2
         if not self.ok:
@@ -503,12 +514,26 @@ class BallFactor:
                 total += c.to_acb(128).abs_upper()
             return _arb_to_fraction(total.upper())
 
+    def disc_squares(self, i):
+        """(|c_i|^2, r_i) of disc i as flint rationals (exact; kept for the current discs; a conjugate
+        factor shares them)."""
+        key = ("sq", i)
+        if key not in self._modulus_cache:
+            (a, b), r = self.centres[i], self.radii[i]
+            a, b = fmpq(a.numerator, a.denominator), fmpq(b.numerator, b.denominator)
+            self._modulus_cache[key] = (a * a + b * b, fmpq(r.numerator, r.denominator))
+        return self._modulus_cache[key]
+
     def modulus_upper(self, i):
+        """A rational upper bound of the modulus of root i (of every root without disjoint discs); kept
+        for the current discs (a conjugate factor shares it: the same radius, a conjugate centre)."""
         if not self.ok:
             return self.cauchy_bound()
-        c, r = self.centres[i], self.radii[i]
-        with ctx.workprec(self.prec + 20):
-            return _arb_to_fraction((abs(_acb_exact(c)) + arb(fmpq(r.numerator, r.denominator))).upper())
+        if i not in self._modulus_cache:
+            c, r = self.centres[i], self.radii[i]
+            with ctx.workprec(self.prec + 20):
+                self._modulus_cache[i] = _arb_to_fraction((abs(_acb_exact(c)) + arb(fmpq(r.numerator, r.denominator))).upper())
+        return self._modulus_cache[i]
 
 
 class ConjFactor:
@@ -890,6 +915,21 @@ def _lt(root, t):
     return _disc_mod_lt(c, r, t)
 
 
+def _lt_disc(obj, t):
+    """_lt(("disc", obj), t) in flint's exact rationals (:meth:`BallFactor.disc_squares`): the same
+    decision as :func:`_disc_mod_lt`, |c|^2 against (t -+ r)^2."""
+    f, i = obj
+    if not f.ok:
+        return None
+    cc, r = f.disc_squares(i)
+    tq = fmpq(t.numerator, t.denominator)
+    if r < tq and cc < (tq - r) ** 2:
+        return True
+    if cc >= (tq + r) ** 2:
+        return False
+    return None
+
+
 def _lt_lambda(root, lam):
     """|root| < lambda with lambda exact rational (Fraction) or a real disc (lo, hi)."""
     if isinstance(lam, Fraction):
@@ -942,6 +982,11 @@ class _Analysis:
                     self.items.append((spec.nu, key, kind, obj, m))
         self.structure_ok = all(s.ok() for s in spectra)
         self._memo = {}
+        one, quarter = weights.field.one, weights.field(QUARTER)
+        # the exact roots equal to 1 and to 1/4 (by id: the items keep every root object alive)
+        self._one = {id(obj) for _, _, kind, obj, _ in self.items if kind == "exact" and obj.value == one}
+        self._quarter = {id(obj) for _, _, kind, obj, _ in self.items if kind == "exact" and obj.value == quarter}
+        self._keys = {}
         self.run()
 
     @staticmethod
@@ -954,12 +999,27 @@ class _Analysis:
         f, i = obj
         return "f", id(f.base if hasattr(f, "base") else f), i
 
+    def _key(self, kind, obj):
+        """_root_key, formed once per root (obj is kept alive by the items, so its id is not reused)."""
+        k = self._keys.get(id(obj))
+        if k is None:
+            k = self._keys[id(obj)] = self._root_key(kind, obj)
+        return k
+
+    def is_one(self, kind, obj):
+        return kind == "exact" and id(obj) in self._one
+
+    def is_quarter(self, kind, obj):
+        return kind == "exact" and id(obj) in self._quarter
+
     def lt(self, kind, obj, t):
-        """_lt((kind, obj), t), memoised over roots of equal modulus (the discs do not change during a run)."""
-        key = (self._root_key(kind, obj), "lt", t)
-        if key not in self._memo:
-            self._memo[key] = _lt((kind, obj), t)
-        return self._memo[key]
+        """_lt((kind, obj), t), memoised over roots of equal modulus (the discs do not change during a run).
+        The memo is keyed by the id of t and holds t itself, so that id is never reused during the run."""
+        key = (self._key(kind, obj), id(t))
+        hit = self._memo.get(key)
+        if hit is None or hit[0] is not t:
+            hit = self._memo[key] = (t, _lt_disc(obj, t) if kind == "disc" else _lt((kind, obj), t))
+        return hit[1]
 
     def lt_lambda(self, kind, obj, lam):
         """_lt_lambda((kind, obj), lam) through :meth:`lt`."""
@@ -974,7 +1034,7 @@ class _Analysis:
 
     def upper_modulus(self, kind, obj):
         """_upper_modulus(kind, obj), memoised like :meth:`lt`."""
-        key = (self._root_key(kind, obj), "up")
+        key = (self._key(kind, obj), "up")
         if key not in self._memo:
             self._memo[key] = _upper_modulus(kind, obj)
         return self._memo[key]
@@ -987,13 +1047,13 @@ class _Analysis:
 
     def run(self):
         N, spectra = self.N, self.spectra
-        one = [(nu, m) for nu, key, kind, obj, m in self.items if kind == "exact" and obj.value == 1]
+        one = [(nu, m) for nu, key, kind, obj, m in self.items if self.is_one(kind, obj)]
         self.one_ok = one == [(0, 1)]
         self.one_where = one
         # 1. convergence: every eigenvalue other than the simple 1 of block 0 has modulus < 1
         bad1, und1 = [], []
         for nu, key, kind, obj, m in self.items:
-            if kind == "exact" and obj.value == 1:
+            if self.is_one(kind, obj):
                 continue
             res = self.decide(kind, obj, self.lt(kind, obj, ONE), f"|.|<1 at nu={nu}")
             if res is False:
@@ -1005,7 +1065,7 @@ class _Analysis:
         self.lam = None
         self.lam_info = {}
         cands = [(nu, key, kind, obj, m) for nu, key, kind, obj, m in self.items
-                 if nu == 1 % N and not (kind == "exact" and obj.value == 1)]
+                 if nu == 1 % N and not self.is_one(kind, obj)]
         self.c1_problems, self.c1_undecided = [], []
         if cands:
             nu, key, kind, obj, m = max(cands, key=lambda t: _approx_modulus(t[2], t[3]))
@@ -1068,7 +1128,7 @@ class _Analysis:
             if isinstance(self.lam, tuple) and not self.lam[1] < 1:
                 self.c1_undecided.append("subdominant eigenvalue not proven < 1")
             for nu, key, kind, obj, m in self.items:
-                if kind == "exact" and obj.value == 1:
+                if self.is_one(kind, obj):
                     continue
                 mm = m - (1 if self.is_lambda(nu, key) else 0)
                 if mm == 0:
@@ -1084,13 +1144,12 @@ class _Analysis:
                 elif res is False:
                     self.dominance_bad.append(self.describe(nu, kind, obj))
         # 4. eta = 1/4 and the remaining eigenvalues
-        q = self.w.field(QUARTER)
-        self.eta_nus = sorted(nu for nu, key, kind, obj, m in self.items if kind == "exact" and obj.value == q)
-        self.eta_mult = sum(m for nu, key, kind, obj, m in self.items if kind == "exact" and obj.value == q)
+        self.eta_nus = sorted(nu for nu, key, kind, obj, m in self.items if self.is_quarter(kind, obj))
+        self.eta_mult = sum(m for nu, key, kind, obj, m in self.items if self.is_quarter(kind, obj))
         self.rest_bad, self.rest_und, self.per_nu_max = [], [], {}
         self.per_nu_bound = {}
         for nu, key, kind, obj, m in self.items:
-            if kind == "exact" and (obj.value == 1 or obj.value == q):
+            if self.is_one(kind, obj) or self.is_quarter(kind, obj):
                 continue
             if self.is_lambda(nu, key) and m == 1:
                 continue
@@ -1349,6 +1408,23 @@ class _Encoder:
     def poly(self, p):
         return [self(c) for c in p]
 
+    def ball(self, q, prec):
+        """encode.ball of the Arb ball of the dyadic Fraction q formed at working precision prec (a
+        disc's centre coordinate or radius; those of a conjugate disc recur), a new dict per call."""
+        key = ("ball", q, prec)
+        if key not in self.memo:
+            with ctx.workprec(prec):
+                x = arb(fmpq(q.numerator, q.denominator))
+            self.memo[key] = ball(x)
+        return dict(self.memo[key])
+
+    def decimal(self, q):
+        """decimal_up(q), kept per value."""
+        key = ("decimal", q)
+        if key not in self.memo:
+            self.memo[key] = decimal_up(q)
+        return self.memo[key]
+
 
 def _factor_entry(f, enc, derived):
     """The record of one ball factor: its exact coefficients (a source block only: a derived block's are
@@ -1360,12 +1436,11 @@ def _factor_entry(f, enc, derived):
     if not f.ok:
         fd["reason"] = f.reason
         return fd
+    prec = max(f.prec, 64) + 8
     for i, (c, r) in enumerate(f.discs()):
-        with ctx.workprec(max(f.prec, 64) + 8):
-            z = _acb_exact(c)
-            rr = arb(fmpq(r.numerator, r.denominator))
-        fd["discs"].append({"centre": cball(z), "radius": ball(rr),
-                            "modulus_upper": decimal_up(f.modulus_upper(i)),
+        fd["discs"].append({"centre": {"re": enc.ball(c[0], prec), "im": enc.ball(c[1], prec)},
+                            "radius": enc.ball(r, prec),
+                            "modulus_upper": enc.decimal(f.modulus_upper(i)),
                             "real_proven": bool(f.is_real_root(i)) if c[1] == 0 else False})
     return fd
 
