@@ -374,7 +374,18 @@ def initial_nets(eig, P=P_DEFAULT):
     Net q = CHECKS[q] = ((a, b), coord): entry [m][n] encloses the coordinate (x = Re,
     y = Im) of omega^k v_idx with (k, idx) = netlayout(a, b)[m][n].  lo = floor(2^P t) and
     hi = ceil(2^P t) for the exact value t (canonical, independent of the ball precision).
+
+    A pure function of (eig, P): kept on the eigenvector (Condition 5.a and the Jacobian route use the
+    same nets), each call returning fresh copies.
     """
+    kept = eig.__dict__.setdefault("_initial_nets", {})
+    if P not in kept:
+        kept[P] = _initial_nets(eig, P)
+    lo, hi = kept[P]
+    return lo.copy(), hi.copy()
+
+
+def _initial_nets(eig, P):
     prec = P + 96
     balls = point_balls(eig, prec)
     keys = net_keys()

@@ -57,7 +57,6 @@ from dataclasses import dataclass, field as dc_field
 from fractions import Fraction
 from functools import lru_cache
 from itertools import combinations, permutations
-from math import ceil
 
 from flint import acb, acb_poly, arb, ctx, fmpq, fmpq_poly, fmpz, nmod_poly
 
@@ -265,8 +264,9 @@ def decimal_up(q, digits=12):
         return "0"
     e = len(str(q.numerator // q.denominator)) - 1 if q >= 1 else -len(str(q.denominator // q.numerator))
     k = digits - 1 - e
+    num, den = q.numerator, q.denominator
     while True:
-        n = ceil(q * Fraction(10) ** k)
+        n = -(-(num * 10 ** k) // den) if k >= 0 else -(-num // (den * 10 ** -k))   # ceil(q 10^k)
         if len(str(n)) <= digits + 1:
             break
         k -= 1
@@ -691,7 +691,10 @@ def _element_image(c):
 
 
 def _add_root(exact_roots, v, k, m):
-    entry = exact_roots.setdefault(_value_key(v), ExactRoot(v, 0, {}))
+    key = _value_key(v)
+    entry = exact_roots.get(key)
+    if entry is None:
+        entry = exact_roots[key] = ExactRoot(v, 0, {})
     entry.multiplicity += m
     entry.by_piece[k] = entry.by_piece.get(k, 0) + m
 
@@ -1411,19 +1414,21 @@ class _Encoder:
     def ball(self, q, prec):
         """encode.ball of the Arb ball of the dyadic Fraction q formed at working precision prec (a
         disc's centre coordinate or radius; those of a conjugate disc recur), a new dict per call."""
-        key = ("ball", q, prec)
-        if key not in self.memo:
+        key = ("ball", q.numerator, q.denominator, prec)
+        out = self.memo.get(key)
+        if out is None:
             with ctx.workprec(prec):
                 x = arb(fmpq(q.numerator, q.denominator))
-            self.memo[key] = ball(x)
-        return dict(self.memo[key])
+            out = self.memo[key] = ball(x)
+        return dict(out)
 
     def decimal(self, q):
         """decimal_up(q), kept per value."""
-        key = ("decimal", q)
-        if key not in self.memo:
-            self.memo[key] = decimal_up(q)
-        return self.memo[key]
+        key = ("decimal", q.numerator, q.denominator)
+        out = self.memo.get(key)
+        if out is None:
+            out = self.memo[key] = decimal_up(q)
+        return out
 
 
 def _factor_entry(f, enc, derived):
