@@ -34,24 +34,42 @@ __all__ = ["build_certificate", "certificate_text", "write_atomic_text", "write_
 _PLAIN = (bool, int, str, type(None))
 
 
-def _encode_value(v):
+class _Exact:
+    """:func:`certify.encode.exact`, each distinct irrational value encoded once per certificate (mirror
+    weights and the values of the claims recur); a new dict per call.  Key: the field and the reduced
+    polynomial's integer coefficients, so equal keys are the same representation, encoded alike."""
+
+    def __init__(self):
+        self.memo = {}
+
+    def __call__(self, x):
+        if not hasattr(x, "field") or x.is_rational():
+            return exact(x)
+        key = (x.field.M, x.integer_coefficients())
+        out = self.memo.get(key)
+        if out is None:
+            out = self.memo[key] = exact(x)
+        return dict(out)
+
+
+def _encode_value(v, enc=exact):
     """A claim's values as JSON data: mappings with string keys, lists, plain scalars, and every other
-    number exactly (:func:`certify.encode.exact`)."""
+    number exactly (``enc``, :func:`certify.encode.exact` or an :class:`_Exact`)."""
     t = type(v)
     if t is str or t is int or t is bool or v is None:      # the common cases first (exact types)
         return v
     if t is dict or isinstance(v, dict):
-        return {str(k): _encode_value(x) for k, x in v.items()}
+        return {str(k): _encode_value(x, enc) for k, x in v.items()}
     if t is list or t is tuple or isinstance(v, (list, tuple)):
-        return [_encode_value(x) for x in v]
+        return [_encode_value(x, enc) for x in v]
     if isinstance(v, _PLAIN):
         return v
-    return exact(v)
+    return enc(v)
 
 
-def _claim_json(claim):
+def _claim_json(claim, enc=exact):
     return {"name": claim.name, "checks": claim.checks, "method": claim.method,
-            "result": claim.result, "reason": claim.reason, "values": _encode_value(claim.values)}
+            "result": claim.result, "reason": claim.reason, "values": _encode_value(claim.values, enc)}
 
 
 def build_certificate(scheme, N, max_depth=10, max_nets=DEFAULT_MAX_NETS):
@@ -94,7 +112,8 @@ def build_certificate(scheme, N, max_depth=10, max_nets=DEFAULT_MAX_NETS):
                        "decision rule over the proven claims (certify.check.decisions.regularity_verdict)",
                        reg_result, reg_values, reg_reason))
     results["regularity"] = reg_result
-    claims = [_claim_json(c) for c in found]
+    enc = _Exact()
+    claims = [_claim_json(c, enc) for c in found]
     s, r = spectrum.summary, regularity.summary
     props = properties(results)
     reason = summary_reason(results, {c.name: c.reason for c in found}, N)
@@ -127,9 +146,9 @@ def build_certificate(scheme, N, max_depth=10, max_nets=DEFAULT_MAX_NETS):
         "N": N,
         "options": {"max_depth": max_depth, "max_nets": max_nets},
         "field": {"M": weights.field.M},
-        "weights": {"alpha": [exact(w) for w in weights.values["alpha"]],
-                    "beta": [exact(w) for w in weights.values["beta"]],
-                    "gamma": [exact(w) for w in weights.values["gamma"]],
+        "weights": {"alpha": [enc(w) for w in weights.values["alpha"]],
+                    "beta": [enc(w) for w in weights.values["beta"]],
+                    "gamma": [enc(w) for w in weights.values["gamma"]],
                     "reconstructed": list(weights.reconstructed)},
         "claims": claims,
         "spectrum": spectrum.data,
