@@ -231,7 +231,7 @@ def test_the_exact_eigenvector_is_solved_once_per_certificate():
 def test_eigenvector_enclosures_are_formed_once_and_shared_with_the_nets():
     """The balls of the eigenvector are decided with the 128-bit integer enclosures of the exact entries kept
     in r.cache['eigenvector_enclosures'] (enclose_ints of v_i; 256 bits for some balls), and the 24 nets of Condition 5.a use those same
-    ones: no new enclosure is formed.  Kills _eigen_ints 2, 6, 7 (cache key), replay_eigenvector 125, 128,
+    ones (128 bits; formed only for the two entries whose balls are points).  Kills _eigen_ints 2, 6, 7 (cache key), replay_eigenvector 125, 128,
     _ball_contains 29, 32, _enclosure 3 (the kept enclosures not used) and _point_intervals 1 (129 bits)."""
     r, content = replay()
     assert rr.replay_eigenvector(r, fg.claim(content, "eigenvector")) is True
@@ -241,7 +241,10 @@ def test_eigenvector_enclosures_are_formed_once_and_shared_with_the_nets():
     assert all(kept[(i, prec)] == enclose_ints(eig.values[i - 1], prec) and prec in rr._PRECS for i, prec in kept)
     before = dict(kept)
     assert rr.replay_condition_5a(r, fg.claim(content, "condition_5a")) is True
-    assert r.cache["eigenvector_enclosures"] == before
+    after = r.cache["eigenvector_enclosures"]
+    assert all(after[key] is before[key] for key in before)
+    assert {key[1] for key in set(after) - set(before)} == {128}                     # v_10, v_37 (point balls)
+    assert all(after[(i, prec)] == enclose_ints(eig.values[i - 1], prec) for i, prec in after)
 
 
 # ------------------------------------------------------------------ replay_eigenvector
