@@ -96,8 +96,14 @@ def enclosure_constants(L=L_DEFAULT):
     """{"L", "sigma_L", "K0", "K1"} (exact Fractions): the constants of Lemmas F and D (section 3).
 
     K_1 = (1/4) (sum_{r<L} sigma_r) / (1 - sigma_L), K_0 = (1/8) (sum_{r<L} 2^-r sigma_r) / (1 - 2^-L sigma_L);
-    raises ValueError unless sigma_L < 1 (L >= 2).
+    raises ValueError unless sigma_L < 1 (L >= 2).  A function of L only: formed once per L, a new dict
+    per call.
     """
+    return dict(_enclosure_constants(L))
+
+
+@lru_cache(maxsize=16)
+def _enclosure_constants(L):
     sigma = difference_norms(L)
     if not sigma[L] < 1:
         raise ValueError(f"sigma_{L} = {sigma[L]} is not < 1: no contraction in {L} steps")

@@ -570,6 +570,11 @@ class ConjFactor:
 # Block spectrum
 # ------------------------------------------------------------------------------------------
 def _label(piece):
+    return _label_of(tuple(piece))
+
+
+@lru_cache(maxsize=4096)
+def _label_of(piece):
     name = _NAMED.get(frozenset(piece))
     return name or "{" + ", ".join(_POINT_OF[i] for i in piece) + "}"
 
@@ -690,8 +695,18 @@ def _element_image(c):
     return int(nmod_poly(c.poly.numer(), p)(w)) * pow(den, -1, p) % p
 
 
-def _add_root(exact_roots, v, k, m):
-    key = _value_key(v)
+@lru_cache(maxsize=64)
+def _candidate_table(F):
+    """{key: (element, image mod p)} of the fixed rational candidates of F, in the order of CANDIDATES
+    (:func:`_value_key`, :func:`_element_image`; immutable, shared)."""
+    table = {}
+    for v in _candidate_values(F):
+        table.setdefault(_value_key(v), (v, _element_image(v)))
+    return table
+
+
+def _add_root(exact_roots, v, k, m, key=None):
+    key = _value_key(v) if key is None else key
     entry = exact_roots.get(key)
     if entry is None:
         entry = exact_roots[key] = ExactRoot(v, 0, {})
@@ -707,17 +722,24 @@ def _deflate_candidates(F, charpolys):
     remainder has a root equal to an exact root (each distinct eigenvalue is listed once).  A
     candidate q with phi(p)(phi(q)) != 0 in F_p (:func:`modular_image`) is not a root of p, as phi is
     a ring homomorphism on the p-integral elements; the others are tested exactly."""
-    candidates = {}
-    for v in _candidate_values(F) + [-p[0] for p in charpolys if poly_deg(p) == 1]:
-        candidates.setdefault(_value_key(v), v)
+    diagonal = {}                      # single-point piece -> (its diagonal entry, key)
+    for k, p in enumerate(charpolys):
+        if poly_deg(p) == 1:
+            v = -p[0]
+            diagonal[k] = (v, _value_key(v))
+    fixed = _candidate_table(F)
+    candidates = {key: v for key, (v, _) in fixed.items()}
+    for v, key in diagonal.values():
+        candidates.setdefault(key, v)
     exact_roots, remainders = {}, []
     images = None
     for k, p in enumerate(charpolys):
-        if poly_deg(p) == 1:           # a single point: its diagonal entry is an exact root
-            _add_root(exact_roots, -p[0], k, 1)
+        if k in diagonal:              # a single point: its diagonal entry is an exact root
+            v, key = diagonal[k]
+            _add_root(exact_roots, v, k, 1, key)
             continue
         if images is None:
-            images = [_element_image(q) for q in candidates.values()]
+            images = [fixed[key][1] if key in fixed else _element_image(q) for key, q in candidates.items()]
         image = _reduce_poly(p)
         for q, q_image in zip(candidates.values(), images):
             if image is not None and q_image is not None and image(q_image) != 0:
@@ -1401,8 +1423,11 @@ class _Encoder:
         self.memo = {}
 
     def __call__(self, x):
-        if x.poly.degree() <= 0:
-            return str(x.poly[0])
+        p = x.poly
+        if p.is_zero():                # (most single points have a zero diagonal entry)
+            return "0"
+        if p.degree() == 0:
+            return str(p[0])
         key = _value_key(x)
         if key not in self.memo:
             self.memo[key] = exact(x)
