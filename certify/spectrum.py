@@ -1475,6 +1475,14 @@ def _factor_entry(f, enc, derived):
     return fd
 
 
+def _piece_charpoly(cp, one, enc):
+    """The encoded characteristic polynomial of a piece; x - 0 (a single point with a zero diagonal
+    entry, most pieces: :func:`charpoly` gives [-a, F.one]) spelled out."""
+    if len(cp) == 2 and cp[1] is one and cp[0].poly.is_zero():
+        return ["0", "1"]
+    return enc.poly(cp)
+
+
 def _block_entry(s, enc, per_nu_max):
     """The record of one block.  A derived block keeps its eigenvalues; its pieces, certificates and
     factor coefficients are its source's (conjugated), so they are neither encoded nor recorded."""
@@ -1492,7 +1500,8 @@ def _block_entry(s, enc, per_nu_max):
         "jordan": s.jordan,
     }
     if not derived:
-        entry["pieces"] = [{"indices": p, "label": _label(p), "charpoly": enc.poly(s.piece_charpolys[k])}
+        one = s.field.one
+        entry["pieces"] = [{"indices": p, "label": _label(p), "charpoly": _piece_charpoly(s.piece_charpolys[k], one, enc)}
                            for k, p in enumerate(s.pieces)]
         entry["centre_row_zero"] = s.centre_row_zero
         entry["certificates"] = s.certificates

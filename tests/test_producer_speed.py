@@ -259,3 +259,17 @@ def test_collector_thresholds_restored_after_a_run(tmp_path):
         cli.open_executor = real
     assert inside[0][0] == cli.GC_THRESHOLD and inside[0][1] >= frozen
     assert gc.get_threshold() == before and gc.get_freeze_count() == frozen
+
+
+def test_single_point_pieces_encoded_as_the_general_encoder_does():
+    from certify.spectrum import _Encoder, _piece_charpoly, block_spectrum
+    w = load_scheme("li-ma-bao").weights(9)
+    spec = block_spectrum(fourier_blocks(w)[2])
+    fast = 0
+    for cp in spec.piece_charpolys:
+        assert _piece_charpoly(cp, spec.field.one, _Encoder()) == _Encoder().poly(cp)
+        fast += len(cp) == 2 and cp[1] is spec.field.one and cp[0].poly.is_zero()
+    assert fast == 31 and len(spec.pieces) == 36                 # the single points with a zero diagonal entry
+    F = spec.field
+    assert _piece_charpoly([F(Fraction(-1, 8)), F.one], F.one, _Encoder()) == ["-1/8", "1"]
+    assert _piece_charpoly([F.zero, F(1)], F.one, _Encoder()) == ["0", "1"]      # another 1: the general path
