@@ -871,9 +871,11 @@ def _rank(matrix, F):
 
 
 def _matmul(a, b, F):
+    """a b exactly, each entry a sum of products reduced once (:func:`certify.model.poly.dot`: the same
+    element as the sum of reduced products)."""
     n, k, m = len(a), len(b), len(b[0])
-    return [[sum((a[i][t] * b[t][j] for t in range(k) if not a[i][t].is_zero()), F.zero)
-             for j in range(m)] for i in range(n)]
+    nonzero = [[t for t in range(k) if not a[i][t].is_zero()] for i in range(n)]
+    return [[dot(F, ((a[i][t], b[t][j]) for t in nonzero[i])) for j in range(m)] for i in range(n)]
 
 
 def nullities(spec, mu, multiplicity=None):
@@ -1212,6 +1214,18 @@ class _Analysis:
         return f"~{float(c[0]):.6g}{float(c[1]):+.6g}i (|.| ~ {_approx_modulus(kind, obj):.6g}) at nu={nu}"
 
 
+def _sums_to_one(row):
+    """sum(row) == 1 exactly: the entries' polynomials in zeta added in flint (a sum of reduced
+    elements is reduced, so this is the element's polynomial) and compared with the polynomial 1."""
+    total = fmpq_poly()
+    for e in row:
+        total += e.poly
+    return total == _ONE_POLY
+
+
+_ONE_POLY = fmpq_poly([1])
+
+
 def analyse_spectrum(weights, blocks, max_prec=2048, condition4=None):
     """The spectral conditions of Sections 5.1-5.2 (5.4 for N = 3) for S^[N], proven.
 
@@ -1281,7 +1295,7 @@ def analyse_spectrum(weights, blocks, max_prec=2048, condition4=None):
                         "; ".join(s.reason() for s in spectra if not s.ok())))
     # eigenvector of 1
     rows0 = blocks[0].rows
-    bad_rows = [i for i, row in enumerate(rows0) if sum(row, F.zero) != 1]
+    bad_rows = [i for i, row in enumerate(rows0) if not _sums_to_one(row)]
     claims.append(Claim("eigenvector_1", "Section 5.2 (z_0 = 1, Condition " + condition_name(1, N) + ")",
                         "exact row sums of S-hat_0", not bad_rows, {"rows_not_summing_to_1": bad_rows},
                         f"rows {bad_rows} of S-hat_0 do not sum to 1" if bad_rows else ""))
@@ -1383,10 +1397,10 @@ def analyse_spectrum(weights, blocks, max_prec=2048, condition4=None):
                                "semisimple": semisimple}))
     # Condition 4 beside the per-nu bound
     c4 = condition4 if condition4 is not None else table3(weights)[3]
-    per_nu = {}
+    per_nu, quarter = {}, F(QUARTER)
     for s in spectra:
         k3 = next((k for k, p in enumerate(s.pieces) if 2 in p), None)
-        k3_eta = sum(r.by_piece.get(k3, 0) for r in s.exact_roots if r.value == F(QUARTER))
+        k3_eta = sum(r.by_piece.get(k3, 0) for r in s.exact_roots if r.value == quarter)
         per_nu[str(s.nu)] = {"condition": c4.values["per_nu"][s.nu], "spectral_bound": an.per_nu_bound.get(s.nu, True),
                              "K3_eta_multiplicity": k3_eta}
     notes = [f"nu={k}: Condition {c4.name} {v['condition']}, but every eigenvalue other than 1, 1/2, 1/4 has modulus < 1/4"

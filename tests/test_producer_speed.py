@@ -273,3 +273,21 @@ def test_single_point_pieces_encoded_as_the_general_encoder_does():
     F = spec.field
     assert _piece_charpoly([F(Fraction(-1, 8)), F.one], F.one, _Encoder()) == ["-1/8", "1"]
     assert _piece_charpoly([F.zero, F(1)], F.one, _Encoder()) == ["0", "1"]      # another 1: the general path
+
+
+@pytest.mark.parametrize("scheme", ["li-ma-bao", "novara-romani"])
+def test_row_sums_and_products_as_field_sums(scheme):
+    """The eigenvector-of-1 row test and the Jordan-structure products equal the sums of field elements."""
+    from certify.spectrum import _matmul, _sums_to_one
+    w = load_scheme(scheme).weights(10)
+    blocks = fourier_blocks(w)
+    F = w.field
+    for nu in (0, 1, 2):
+        rows = blocks[nu].rows
+        assert [_sums_to_one(r) for r in rows] == [sum(r, F.zero) == 1 for r in rows]
+    assert all(_sums_to_one(r) for r in blocks[0].rows)                        # Condition 1: S-hat_0 1 = 1
+    assert not _sums_to_one([F(Fraction(1, 2)), F(Fraction(1, 2)), F.zeta(1) - F.zeta(1) + F(Fraction(1, 64))])
+    A = [r[:16] for r in blocks[2].rows[:16]]
+    plain = [[sum((A[i][t] * A[t][j] for t in range(16) if not A[i][t].is_zero()), F.zero) for j in range(16)]
+             for i in range(16)]
+    assert _matmul(A, A, F) == plain
