@@ -512,3 +512,20 @@ def test_grid_interval_message_at_the_cap():
     with pytest.raises(CheckFailure) as info:
         rr._grid_interval((F.zeta(1) + F.zeta(-1)) * F(1 << 9000), "x")
     assert str(info.value) == f"{C5}: a net entry could not be enclosed at the precision cap"
+
+
+def test_a_recorded_net_ending_on_the_checkers_box_passes():
+    """The fast comparison includes equality: a recorded end a 2^20 = lo (or b 2^20 = hi) with the exact entry
+    on that end passes without the exact test (which cannot decide a value exactly on an end when its
+    enclosures are not exact: Re(zeta_5 - zeta_5^4) = 0 is enclosed by sums of inexact cosines).  Kills
+    _check_recorded_net 12, 13 (strict comparisons: a sound weakening that refuses these nets)."""
+    F, P = field(5), 44
+    t0 = F.zeta(1) - F.zeta(4)                                   # Re = 0
+    for x, (lo, hi) in ((t0, (0, 1)), (t0 + F(Fraction(1, 1 << P)), ((1 << 20) - 1, 1 << 20))):
+        rec_lo, rec_hi = [[0] * 6 for _ in range(6)], [[0] * 6 for _ in range(6)]
+        box_lo, box_hi = [[0] * 6 for _ in range(6)], [[0] * 6 for _ in range(6)]
+        rec_hi[2][3] = 1                                         # recorded [0, 2^-44]
+        box_lo[2][3], box_hi[2][3] = lo, hi                      # contains 2^64 Re x (0, then 2^20)
+        value = lambda m, n: x if (m, n) == (2, 3) else F.zero
+        assert not rr._coordinate_in(x, "re", Fraction(0), Fraction(1, 1 << P))
+        rr._check_recorded_net(P, rec_lo, rec_hi, value, "re", box_lo, box_hi, "patch (0,2) x")
