@@ -1,0 +1,302 @@
+"""Tests written to kill the mutants of certify/check/replay_spectrum.py that survived mutmut 3.8.1
+(run 4, commit 8387985; docs/mutation-testing.md lists the run and the mutants shown equivalent).
+
+Each test pins the documented behaviour of one function of the checker's spectral replay, mostly on
+inputs that genuine certificates never produce (a subdominant candidate in a disc, a negative exact
+candidate, an absent partner), with exact expected values; its docstring names the mutants it kills
+(mutmut's numbers of run 4).
+"""
+
+from fractions import Fraction
+from types import SimpleNamespace
+
+import pytest
+
+from certify.check import replay_spectrum as rs
+from certify.check.errors import CheckFailure
+from certify.check.intervals import enclose_grid
+from certify.model.field import field
+
+F5, F8 = field(5), field(8)
+
+
+def _root(F, value, mult=1):
+    return rs._Root(F(value) if not hasattr(value, "conj") else value, mult, {0: mult})
+
+
+# ------------------------------------------------------------------ _in_disc, _size_guide
+
+
+@pytest.mark.parametrize("disc,x,y,inside", [
+    ((Fraction(0), Fraction(0), Fraction(1)), Fraction(1), Fraction(0), True),         # on the circle
+    ((Fraction(0), Fraction(0), Fraction(1, 2)), Fraction(-1), Fraction(0), False),    # left of it
+    ((Fraction(1), Fraction(1), Fraction(1, 2)), Fraction(1), Fraction(3, 2), True),   # on it, above
+    ((Fraction(1), Fraction(1), Fraction(1, 2)), Fraction(3, 2), Fraction(3, 2), False),
+])
+def test_in_disc_is_the_closed_disc(disc, x, y, inside):
+    """(x - cx)^2 + (y - cy)^2 <= rho^2 exactly (kills _in_disc 2, 5)."""
+    assert rs._in_disc(disc, x, y) is inside
+
+
+def test_size_guide_exact_and_disc():
+    """An exact candidate: an upper bound of |v|^2 on the grid 2^-128, within 2^-127 of it; a disc: |centre|^2;
+    a factor without discs: 0 (kills _size_guide 1-22, not reached by genuine certificates, which name
+    their candidate)."""
+    c = F5.cos_turns(Fraction(1, 5))                                  # cos(2 pi / 5) = (sqrt 5 - 1) / 4
+    g = rs._size_guide("exact", _root(F5, c))
+    lo, hi = enclose_grid(c * c, 256)[:2]
+    assert isinstance(g, Fraction) and g.denominator <= 1 << 128
+    assert Fraction(hi, 1 << 256) <= g <= Fraction(lo, 1 << 256) + Fraction(1, 1 << 127)
+    assert rs._size_guide("exact", _root(F5, Fraction(3, 4))) == Fraction(9, 16)
+    f = rs._Factor([F5.one, F5.one], 1, [(Fraction(1, 2), Fraction(1, 4), Fraction(1, 8))], True)
+    assert rs._size_guide("disc", (f, 0)) == Fraction(5, 16)
+    empty = rs._Factor([F5.one, F5.one], 1, [], True)
+    assert rs._size_guide("disc", (empty, 0)) == 0
+
+
+def test_pick_lambda_without_a_name_takes_the_largest():
+    """No candidate named (neither exact nor a centre): the largest by _size_guide is taken."""
+    small, large = _root(F5, Fraction(1, 4)), _root(F5, Fraction(1, 2))
+    blocks = [None] + [SimpleNamespace(derived_from=None, roots=[small, large], nu=k) for k in (1, 2, 3, 4)]
+    items = [(1, ("e", 0), "exact", small, 1), (1, ("e", 1), "exact", large, 1)]
+    lam = rs._pick_lambda(blocks, items, {"exact": False, "centre": None, "value": "?"}, 5)
+    assert lam.key == ("e", 1) and lam.value == Fraction(1, 2)
+
+
+# ------------------------------------------------------------------ _lambda_exact
+
+
+def _lam(N=5, partner="K"):
+    lam = rs._Lambda(N)
+    lam.key, lam.partner = "K", (lam.nu2, partner)
+    return lam
+
+
+def _blocks(N, partner_roots, derived_from=None):
+    blocks = [SimpleNamespace(derived_from=None, roots=[]) for _ in range(N)]
+    blocks[N - 1] = SimpleNamespace(derived_from=derived_from, roots=partner_roots)
+    return blocks
+
+
+def test_lambda_exact_partner_found_in_a_recomputed_block_N_minus_1():
+    """Block N-1 recomputed (not derived): the partner is the root equal to conj(lambda) there, by its
+    index; none there: None (kills _lambda_exact 3, 4, 10)."""
+    half = _root(F5, Fraction(1, 2))
+    lam = _lam()
+    rs._lambda_exact(lam, _blocks(5, [_root(F5, Fraction(1, 3)), half]), half, 1)
+    assert lam.partner == (4, ("e", 1))
+    assert lam.info == {"value": "1/2", "exact": True, "multiplicity_block_N-1": 1} and lam.problems == []
+    assert lam.value == Fraction(1, 2)
+    lam = _lam()
+    rs._lambda_exact(lam, _blocks(5, [_root(F5, Fraction(1, 3))]), half, 1)
+    assert lam.partner == (4, None) and lam.problems == ["partner multiplicity"]
+    assert lam.info["multiplicity_block_N-1"] == 0
+
+
+def test_lambda_exact_partner_of_a_derived_block_is_kept():
+    """Block N-1 derived from block 1: the partner set by _pick_lambda (the same key) is kept, even when
+    block N-1 lists roots (kills _lambda_exact 2)."""
+    half = _root(F5, Fraction(1, 2))
+    lam = _lam()
+    rs._lambda_exact(lam, _blocks(5, [half], derived_from=1), half, 1)
+    assert lam.partner == (4, "K")
+
+
+def test_lambda_exact_must_be_real_and_positive():
+    """A negative candidate, zero, or a non-real one: the problem "not real positive" and no value (kills
+    _lambda_exact 21, 29, 31-33)."""
+    for v in (Fraction(-1, 2), Fraction(0)):
+        lam = _lam()
+        rs._lambda_exact(lam, _blocks(5, [_root(F5, v)]), _root(F5, v), 1)
+        assert lam.problems == ["not real positive"] and lam.value is None
+    z = F5.zeta(1) / 2
+    lam = _lam()
+    rs._lambda_exact(lam, _blocks(5, [_root(F5, z.conj())]), _root(F5, z), 1)
+    assert lam.problems == ["not real positive", "partner multiplicity"] and lam.value is None
+    assert lam.info["multiplicity_block_N-1"] == 0
+
+
+def test_lambda_exact_irrational_value_is_an_enclosure():
+    """An irrational real positive candidate: value = an interval (lo, hi) on the grid 2^-512 that contains
+    it (kills _lambda_exact 36, 38)."""
+    c = F5.cos_turns(Fraction(1, 5))                       # (sqrt 5 - 1) / 4, about 0.309
+    lam = _lam()
+    rs._lambda_exact(lam, _blocks(5, [_root(F5, c)]), _root(F5, c), 1)
+    lo, hi = lam.value
+    assert lo.denominator <= 1 << 512 and hi.denominator <= 1 << 512 and 0 < hi - lo <= Fraction(2, 1 << 512)
+    # lo <= c <= hi exactly: 4c + 1 = sqrt 5
+    assert (4 * lo + 1) ** 2 <= 5 <= (4 * hi + 1) ** 2 and lo > 0
+
+
+def test_lambda_exact_sign_undecided_names_c1_spectrum(monkeypatch):
+    """The sign of the candidate is decided by _sign under the claim's name (kills _lambda_exact 24, 27, 28)."""
+    seen = []
+    monkeypatch.setattr(rs, "_sign", lambda v, name: seen.append(name) or 1)
+    c = F5.cos_turns(Fraction(1, 5))
+    rs._lambda_exact(_lam(), _blocks(5, [_root(F5, c)]), _root(F5, c), 1)
+    assert seen == ["c1_spectrum"]
+
+
+# ------------------------------------------------------------------ _lambda_disc
+
+
+class _F:
+    """A factor stub: ok, discs, is_real_root (fixed answer)."""
+
+    def __init__(self, discs, real):
+        self.ok, self.discs, self._real = bool(discs), discs, real
+
+    def is_real_root(self, i):
+        return self._real
+
+
+def _disc_lam(f, derived_from=1, N=5, display=None):
+    lam = rs._Lambda(N)
+    blocks = _blocks(N, [], derived_from=derived_from)
+    rs._lambda_disc(lam, blocks, (f, 0), 1, {"display": display or {"value": "~3/4"}})
+    return lam
+
+
+def test_lambda_disc_real_positive_gives_the_interval():
+    """A real disc (x, 0, r) in x > 0: value (x - r, x + r), the display copied, exact false (kills
+    _lambda_disc 26, 29, 30)."""
+    lam = _disc_lam(_F([(Fraction(3, 4), Fraction(0), Fraction(1, 8))], True))
+    assert lam.value == (Fraction(5, 8), Fraction(7, 8)) and lam.problems == [] and lam.undecided == []
+    assert lam.info == {"exact": False, "value": "~3/4", "multiplicity_block_N-1": 1}
+
+
+def test_lambda_disc_undecided_and_disproved_cases():
+    """Not real: "not real"; reality undecided, or the disc reaching x <= 0 (also touching 0):
+    "real positive" undecided and no value; a factor without discs: undecided, its discs never read
+    (kills _lambda_disc 8, 12-15, 17, 20, 22-24)."""
+    lam = _disc_lam(_F([(Fraction(3, 4), Fraction(1, 2), Fraction(1, 8))], False))
+    assert lam.problems == ["not real"] and lam.undecided == [] and lam.value is None
+    for disc, real in (((Fraction(3, 4), Fraction(0), Fraction(1, 8)), None),       # undecided reality
+                       ((Fraction(1, 8), Fraction(0), Fraction(1, 4)), True),       # reaches x < 0
+                       ((Fraction(1, 8), Fraction(0), Fraction(1, 8)), True)):      # touches x = 0
+        lam = _disc_lam(_F([disc], real))
+        assert lam.undecided == ["real positive"] and lam.problems == [] and lam.value is None
+    lam = _disc_lam(_F([], True))
+    assert lam.undecided == ["real positive"] and lam.value is None
+
+
+def test_lambda_disc_partner_must_be_derived():
+    """Block N-1 not derived from block 1 (and N-1 != 1): "partner not derived" undecided (kills
+    _lambda_disc 37-40)."""
+    lam = _disc_lam(_F([(Fraction(3, 4), Fraction(0), Fraction(1, 8))], True), derived_from=None)
+    assert lam.undecided == ["partner not derived"] and lam.value == (Fraction(5, 8), Fraction(7, 8))
+    lam = _disc_lam(_F([(Fraction(3, 4), Fraction(0), Fraction(1, 8))], True), derived_from=2)
+    assert lam.undecided == ["partner not derived"]
+
+
+# ------------------------------------------------------------------ _Decoder cache, cauchy bound, _attains
+
+
+def test_decoder_a_float_M_never_hits_the_cache():
+    """A value decoded with M = 5 is cached under (5, coefficients); the same coefficients with M = 5.0
+    are refused, not read from the cache (kills _Decoder._key 1)."""
+    dec = rs._Decoder(F5)
+    assert dec({"M": 5, "coeffs": ["1/2", "1"]}) == F5(Fraction(1, 2)) + F5.zeta(1)
+    assert (5, ("1/2", "1")) in dec.cache
+    with pytest.raises(CheckFailure):
+        dec({"M": 5.0, "coeffs": ["1/2", "1"]})
+
+
+def test_decoder_caches_object_forms_by_M_and_coefficients():
+    """The object form {"M": int, "coeffs": list} is cached by (M, tuple of coefficients) (kills
+    _Decoder._key 2-12; the cache only saves work, so these mutants change no verdict)."""
+    assert rs._Decoder._key({"M": 5, "coeffs": ["1", "2"]}) == (5, ("1", "2"))
+    assert rs._Decoder._key({"M": 5.0, "coeffs": ["1"]}) is None
+    assert rs._Decoder._key({"M": 5, "coeffs": "1"}) is None
+    assert rs._Decoder._key(["M", 5]) is None
+
+
+def test_cauchy_bound_of_an_irrational_coefficient():
+    """1 + sum |a_k| with |a_k| rounded up on the grid 2^-256 by at most 2^-255 (+1 unit after the integer
+    square root): for a_0 = zeta_8 (|a_0| = 1) the bound lies in [2, 2 + 2^-255] (kills
+    _Factor.cauchy_bound 38)."""
+    f = rs._Factor([F8.zeta(1), F8.one], 1, [], True)
+    b = f.cauchy_bound()
+    assert 2 < b <= 2 + Fraction(1, 1 << 255)
+
+
+# ------------------------------------------------------------------ _difference (messages)
+
+
+def test_difference_names_the_first_differing_key():
+    """The path of the first key (in the order of str) whose values differ, or the top level (kills
+    _difference 3, 5, 7, 8, 12)."""
+    assert rs._difference({"a": 1, "b": 2}, {"a": 1, "b": 3}) == "values.b: recorded 2, replay gives 3"
+    assert rs._difference({"a": 1}, {"a": 1, "b": 2}) == "values.b: recorded None, replay gives 2"
+    assert rs._difference({"a": 1, "b": 2}, {"a": 1}) == "values.b: recorded 2, replay gives None"
+    assert rs._difference({"a": 1}, None) == "values: recorded {'a': 1}, replay gives None"
+    assert rs._difference({1: 0, "b": 1}, {1: 1, "b": 2}) == "values.1: recorded 0, replay gives 1"
+    assert rs._difference({"x": {"y": [1]}}, {"x": {"y": [2]}}) == "values.x.y: recorded [1], replay gives [2]"
+
+
+# ------------------------------------------------------------------ check_spectrum_summary
+
+
+def _summary_case(**summary):
+    content = {
+        "summary": {"convergence": True, "c1_spectrum": True, "bounded_curvature_spectrum": True,
+                    "subdominant": "1/2", "subdominant_multiplicity": 2, "eta_multiplicity": 8,
+                    "max_other_modulus": "0.25"},
+        "claims": [{"name": "c1_spectrum", "values": {"lambda": {"value": "1/2"}, "algebraic_multiplicity": 2}},
+                   {"name": "eta_multiplicity", "values": {"multiplicity": 8}}],
+        "spectrum": {"blocks": [{"max_other_modulus": "0.125"}, {"max_other_modulus": "0.25"}]}}
+    content["summary"].update(summary)
+    results = {"convergence": True, "c1_spectrum": True, "bounded_curvature_spectrum": True, "eta_multiplicity": True}
+    return content, results
+
+
+def _summary_failure(content, results):
+    with pytest.raises(CheckFailure) as info:
+        rs.check_spectrum_summary(content, results)
+    return str(info.value)
+
+
+def test_summary_consistent_passes():
+    content, results = _summary_case()
+    assert rs.check_spectrum_summary(content, results) is None
+
+
+def test_summary_missing_key_and_missing_result():
+    """A summary without a spectral key, and a claim missing from the results, each by name (kills
+    check_spectrum_summary 18, 21, 22, 26, 27, 37, 38, 43, 44)."""
+    content, results = _summary_case()
+    del content["summary"]["eta_multiplicity"]
+    assert _summary_failure(content, results) == "summary: missing 'eta_multiplicity'"
+    content, results = _summary_case()
+    del results["bounded_curvature_spectrum"]
+    assert _summary_failure(content, results) == "claim bounded_curvature_spectrum: is missing"
+
+
+def test_summary_without_blocks_has_bound_zero():
+    """No blocks: the largest bound is 0 (kills check_spectrum_summary 54, 56, 72)."""
+    content, results = _summary_case(max_other_modulus="0")
+    content["spectrum"]["blocks"] = []
+    assert rs.check_spectrum_summary(content, results) is None
+    content["summary"]["max_other_modulus"] = "1"
+    assert _summary_failure(content, results) == ("summary: max_other_modulus 1 is not the largest of the "
+                                                  "blocks' replayed bounds (0)")
+
+
+def test_summary_negative_bounds_are_refused_by_name():
+    """A negative block bound or summary bound is refused as negative (kills check_spectrum_summary 59, 62,
+    65, 125, 128, 133)."""
+    content, results = _summary_case()
+    content["spectrum"]["blocks"][0]["max_other_modulus"] = "-0.5"
+    assert _summary_failure(content, results) == "summary: block 0 max_other_modulus: -0.5 is negative"
+    content, results = _summary_case(max_other_modulus="-0.25")
+    assert _summary_failure(content, results) == "summary: max_other_modulus: -0.25 is negative"
+
+
+def test_summary_subdominant_and_message():
+    """A candidate without a value gives the subdominant "" ; a wrong key is named with both values (kills
+    check_spectrum_summary 95, 97, 104, 120-122)."""
+    content, results = _summary_case(subdominant="")
+    content["claims"][0]["values"]["lambda"] = {}
+    assert rs.check_spectrum_summary(content, results) is None
+    content, results = _summary_case(subdominant="x" * 100)
+    assert _summary_failure(content, results) == f"summary: subdominant is {'x' * 80!r}, the replayed claims give '1/2'"
