@@ -20,15 +20,18 @@ structural (an entry is zero exactly when ``is_zero()`` says so).
 
 from dataclasses import dataclass
 
-from flint import acb_mat, ctx, fmpq_poly
+import math
 
-from .poly import element
+from flint import acb_mat, ctx, fmpq_poly, fmpz_poly
+
+from .poly import element, reduce_mod_phi
 from .topology import CENTRE, INDEX, POINTS, stencil
 
 __all__ = ["Block", "FourierBlocks", "dependency_pieces", "fourier_block", "fourier_blocks", "fourier_sums",
            "full_matrix", "SIZE"]
 
 SIZE = len(POINTS) + 1  # 43
+_COMMON_TERMS = 4        # sums of at least this many shifted polynomials are added over a common denominator
 
 
 def _resolve(weight, weights):
@@ -123,9 +126,40 @@ def dependency_pieces(block, indices=None):
     return out
 
 
+def _summands(terms):
+    """The terms [(k, p_k)] (rational polynomials p_k, fmpq_poly) prepared for :func:`_shifted_sum`:
+    (None, terms) when they are few (fewer than _COMMON_TERMS), else (L, [(k, Z_k)]) with L the least
+    common denominator of the p_k and Z_k = L p_k integer polynomials (fmpz_poly), so that
+    sum_k p_k x^(s_k) = (sum_k Z_k x^(s_k)) / L exactly for any shifts s_k (a sum of integer
+    polynomials needs no gcd of denominators)."""
+    if len(terms) < _COMMON_TERMS:
+        return None, terms
+    L = 1
+    for _, p in terms:
+        L = math.lcm(L, int(p.denom()))
+    return L, [(k, p.numer() * (L // int(p.denom()))) for k, p in terms]
+
+
+def _shifted_sum(summands, shift, M):
+    """sum_k p_k x^(shift k mod M), exactly (a rational polynomial, fmpq_poly), for summands =
+    :func:`_summands` of the terms [(k, p_k)]: the same polynomial as the sum of the shifted p_k."""
+    L, terms = summands
+    if L is None:
+        raw = fmpq_poly()
+        for k, p in terms:
+            s = shift * k % M
+            raw = raw + p.left_shift(s) if s else raw + p
+        return raw
+    raw = fmpz_poly()
+    for k, z in terms:
+        s = shift * k % M
+        raw += z.left_shift(s) if s else z
+    return fmpq_poly(raw, L)
+
+
 def _grouped_terms(weights, stencils=None):
-    """Per row i, in column order: (j, value, terms) with terms = [(k, polynomial in zeta of R_k[i][j])],
-    R_k[i][j] the sum of the weights of the stencil terms (value, k, j); ``value`` is that sum when it
+    """Per row i, in column order: (j, value, terms) with terms = :func:`_summands` of
+    [(k, polynomial in zeta of R_k[i][j])], R_k[i][j] the sum of the weights of the stencil terms (value, k, j); ``value`` is that sum when it
     does not depend on nu (only sector k = 0 contributes), else None.  The centre column (j = 0) is
     the sum over all sectors (it is used for nu = 0 only, (3.3))."""
     stencils = stencils or _sector_stencils(weights)
@@ -136,35 +170,37 @@ def _grouped_terms(weights, stencils=None):
             by_k = cols.setdefault(col, {})
             key = 0 if col == 0 else k
             by_k[key] = by_k[key] + value if key in by_k else value
-        out.append([(col, by_k[0] if set(by_k) == {0} else None, [(k, v.poly) for k, v in by_k.items()])
+        out.append([(col, by_k[0] if set(by_k) == {0} else None, _summands([(k, v.poly) for k, v in by_k.items()]))
                     for col, by_k in sorted(cols.items())])
     return out
 
 
 def _block_from_terms(weights, nu, grouped):
     """S-hat_nu from the grouped terms: entry (i, j) = sum_k R_k[i][j] omega^(k nu), omega^(k nu) =
-    zeta_M^(k nu M / N); each product by a power of zeta is a shift of the polynomial in zeta, the
-    sum is reduced once modulo Phi_M (:func:`certify.model.poly.element`): the same exact entry as
-    the sum of field products."""
+    zeta_M^(k shift), shift = nu M / N; each product by a power of zeta is a shift of the polynomial
+    in zeta, the sum is reduced once modulo Phi_M (:func:`certify.model.poly.element`): the same
+    exact entry as the sum of field products.  ``support[i]`` lists, in column order, the columns
+    whose entry is exactly nonzero (``is_zero``), as :class:`Block` would compute it."""
     N, F = weights.N, weights.field
-    M, shift = F.M, F.M // N * nu % F.M                       # omega^(k nu) = zeta_M^(k shift)
-    zero = F.zero
+    M, shift = F.M, F.M // N * nu % F.M
+    zero, number, degree = F.zero, type(F.zero), F.degree
     rows, support = [], []
     for cols in grouped:
         row = [zero] * SIZE
+        nonzero = []
         for col, value, terms in cols:
             if value is not None:
                 if col or nu == 0:
                     row[col] = value
+                    if not value.is_zero():
+                        nonzero.append(col)
                 continue
-            raw = None
-            for k, p in terms:
-                s = shift * k % M
-                q = p.left_shift(s) if s else p
-                raw = q if raw is None else raw + q
-            row[col] = element(F, raw if raw is not None else fmpq_poly())
+            raw = _shifted_sum(terms, shift, M)
+            entry = row[col] = number(F, raw if raw.degree() < degree else reduce_mod_phi(F, raw))  # = element(F, raw)
+            if not entry.is_zero():
+                nonzero.append(col)
         rows.append(tuple(row))
-        support.append(tuple(col for col, _, _ in cols if not row[col].is_zero()))
+        support.append(tuple(nonzero))
     return Block(N, nu, F, tuple(rows), tuple(support))
 
 
@@ -180,15 +216,8 @@ def fourier_sums(weights, family, nus=None):
     sums of field products)."""
     N, F = weights.N, weights.field
     M, step = F.M, F.M // N
-    terms = [(j, w.poly) for j, w in enumerate(weights.values[family]) if not w.is_zero()]
-    out = []
-    for nu in range(N) if nus is None else nus:
-        raw = fmpq_poly()
-        for j, p in terms:
-            s = step * j * nu % M
-            raw += p.left_shift(s) if s else p
-        out.append(element(F, raw))
-    return out
+    terms = _summands([(j, w.poly) for j, w in enumerate(weights.values[family]) if not w.is_zero()])
+    return [element(F, _shifted_sum(terms, step * nu % M, M)) for nu in (range(N) if nus is None else nus)]
 
 
 class FourierBlocks:

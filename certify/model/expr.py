@@ -410,6 +410,7 @@ class _Walk:
     def __init__(self, env, F=None, meter=None):
         self.env = env
         self.F = F
+        self._variables = {}           # Fraction(env[name]) within MAX_BITS, formed on first use
         self.meter = meter if meter is not None else Meter()
 
     # rational values ----------------------------------------------------------------------------
@@ -419,9 +420,12 @@ class _Walk:
         if tag == "num":
             return node[1]
         if tag == "var":
-            if node[1] not in self.env:
-                raise ExpressionError(f"variable {node[1]} is not defined here")
-            return _bounded(Fraction(self.env[node[1]]))
+            value = self._variables.get(node[1])
+            if value is None:
+                if node[1] not in self.env:
+                    raise ExpressionError(f"variable {node[1]} is not defined here")
+                value = self._variables[node[1]] = _bounded(Fraction(self.env[node[1]]))
+            return value
         if tag == "neg":
             return -self.rational(node[1])
         if tag in ("pi", "call"):

@@ -409,7 +409,7 @@ class CyclotomicNumber:
         try:
             return self._ints
         except AttributeError:
-            self._ints = tuple(int(c) for c in self.poly.numer().coeffs()), int(self.poly.denom())
+            self._ints = tuple(map(int, self.poly.numer().coeffs())), int(self.poly.denom())
             return self._ints
 
     def to_acb(self, prec=128):
