@@ -113,7 +113,7 @@ def test_blocks_equal_the_old_formula(name, N):
     for weights in (w, randomised_weights(w, rng)):
         new_grouped, old_grouped = _grouped_terms(weights), old_grouped_terms(weights)
         for nu in range(N):
-            new = blocks._block_from_terms(weights, nu, new_grouped)
+            new = blocks._block_from_terms(weights, nu, blocks._layout(weights, new_grouped))
             old = old_block_from_terms(weights, nu, old_grouped)
             assert new.rows == old.rows
             assert new.support == old.support

@@ -175,38 +175,56 @@ def _grouped_terms(weights, stencils=None):
     return out
 
 
-def _block_from_terms(weights, nu, grouped):
-    """S-hat_nu from the grouped terms: entry (i, j) = sum_k R_k[i][j] omega^(k nu), omega^(k nu) =
-    zeta_M^(k shift), shift = nu M / N; each product by a power of zeta is a shift of the polynomial
-    in zeta, the sum is reduced once modulo Phi_M (:func:`certify.model.poly.element`): the same
-    exact entry as the sum of field products.  ``support[i]`` lists, in column order, the columns
-    whose entry is exactly nonzero (``is_zero``), as :class:`Block` would compute it."""
+def _layout(weights, grouped):
+    """Per row of the grouped terms (:func:`_grouped_terms`): (rows, nonzero, variable), the parts of the
+    row that do not depend on nu formed once.  ``rows[0]`` (nu = 0) and ``rows[1]`` (nu != 0) are the
+    row with the nu-independent entries in place and zero elsewhere (the centre column is used for
+    nu = 0 only, (3.3)); ``nonzero[0]``, ``nonzero[1]`` their exactly nonzero columns (``is_zero``);
+    ``variable``: [(column, summands)] of the entries that depend on nu."""
+    zero = weights.field.zero
+    out = []
+    for cols in grouped:
+        rows, nonzero = ([zero] * SIZE, [zero] * SIZE), ([], [])
+        variable = []
+        for col, value, terms in cols:
+            if value is None:
+                variable.append((col, terms))
+                continue
+            for t in (0, 1):
+                if col or t == 0:
+                    rows[t][col] = value
+                    if not value.is_zero():
+                        nonzero[t].append(col)
+        out.append((rows, nonzero, variable))
+    return out
+
+
+def _block_from_terms(weights, nu, layout):
+    """S-hat_nu from the row layout (:func:`_layout`): entry (i, j) = sum_k R_k[i][j] omega^(k nu),
+    omega^(k nu) = zeta_M^(k shift), shift = nu M / N; each product by a power of zeta is a shift of
+    the polynomial in zeta, the sum is reduced once modulo Phi_M (:func:`certify.model.poly.element`):
+    the same exact entry as the sum of field products.  ``support[i]`` lists, in column order, the
+    columns whose entry is exactly nonzero (``is_zero``), as :class:`Block` would compute it."""
     N, F = weights.N, weights.field
     M, shift = F.M, F.M // N * nu % F.M
-    zero, number, degree = F.zero, type(F.zero), F.degree
+    number, degree, t = type(F.zero), F.degree, 0 if nu == 0 else 1
     rows, support = [], []
-    for cols in grouped:
-        row = [zero] * SIZE
-        nonzero = []
-        for col, value, terms in cols:
-            if value is not None:
-                if col or nu == 0:
-                    row[col] = value
-                    if not value.is_zero():
-                        nonzero.append(col)
-                continue
+    for fixed, fixed_nonzero, variable in layout:
+        row = list(fixed[t])
+        nonzero = list(fixed_nonzero[t])
+        for col, terms in variable:
             raw = _shifted_sum(terms, shift, M)
             entry = row[col] = number(F, raw if raw.degree() < degree else reduce_mod_phi(F, raw))  # = element(F, raw)
             if not entry.is_zero():
                 nonzero.append(col)
         rows.append(tuple(row))
-        support.append(tuple(nonzero))
+        support.append(tuple(sorted(nonzero)))
     return Block(N, nu, F, tuple(rows), tuple(support))
 
 
 def fourier_block(weights, nu, stencils=None):
     """The exact block S-hat_nu of the scheme's weights at valence weights.N."""
-    return _block_from_terms(weights, nu, _grouped_terms(weights, stencils))
+    return _block_from_terms(weights, nu, _layout(weights, _grouped_terms(weights, stencils)))
 
 
 def fourier_sums(weights, family, nus=None):
@@ -225,7 +243,7 @@ class FourierBlocks:
 
     def __init__(self, weights):
         self.weights = weights
-        self._grouped = _grouped_terms(weights)
+        self._layout = _layout(weights, _grouped_terms(weights))
         self._blocks = {}
 
     def __len__(self):
@@ -235,7 +253,7 @@ class FourierBlocks:
         if not 0 <= nu < self.weights.N:
             raise IndexError(nu)
         if nu not in self._blocks:
-            self._blocks[nu] = _block_from_terms(self.weights, nu, self._grouped)
+            self._blocks[nu] = _block_from_terms(self.weights, nu, self._layout)
         return self._blocks[nu]
 
     def __iter__(self):
