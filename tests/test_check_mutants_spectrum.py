@@ -212,12 +212,11 @@ def test_decoder_caches_object_forms_by_M_and_coefficients():
 
 
 def test_cauchy_bound_of_an_irrational_coefficient():
-    """1 + sum |a_k| with |a_k| rounded up on the grid 2^-256 by at most 2^-255 (+1 unit after the integer
-    square root): for a_0 = zeta_8 (|a_0| = 1) the bound lies in [2, 2 + 2^-255] (kills
-    _Factor.cauchy_bound 38)."""
+    """1 + sum |a_k|, each |a_k| bounded by isqrt(|corner|^2) + 1 units of 2^-256 (the integer square root
+    rounds down, the unit rounds it up): for a_0 = zeta_8 (|a_0| = 1, corner (ceil 2^255 sqrt 2, the same))
+    the bound is 2 + 2^-256 exactly (kills _Factor.cauchy_bound 38, which adds 2 units)."""
     f = rs._Factor([F8.zeta(1), F8.one], 1, [], True)
-    b = f.cauchy_bound()
-    assert 2 < b <= 2 + Fraction(1, 1 << 255)
+    assert f.cauchy_bound() == 2 + Fraction(1, 1 << 256)
 
 
 # ------------------------------------------------------------------ _difference (messages)
@@ -300,3 +299,237 @@ def test_summary_subdominant_and_message():
     assert rs.check_spectrum_summary(content, results) is None
     content, results = _summary_case(subdominant="x" * 100)
     assert _summary_failure(content, results) == f"summary: subdominant is {'x' * 80!r}, the replayed claims give '1/2'"
+
+
+# ------------------------------------------------------------------ the claim's name reaches the sign test
+
+
+def _named_sign(monkeypatch):
+    """_sign replaced by one that fails with the name it was given (the precision-cap failure of an
+    undecided sign is the only place the name is used)."""
+    def sign(v, name):
+        raise CheckFailure(f"claim {name}: sign")
+    monkeypatch.setattr(rs, "_sign", sign)
+
+
+IRR = F5.cos_turns(Fraction(1, 5))                           # (sqrt 5 - 1) / 4: cmp_modulus calls _sign
+
+
+@pytest.mark.parametrize("call,name", [
+    (lambda r: rs._lt("exact", r, Fraction(1, 4), "c"), "c"),
+    (lambda r: rs._lt_lambda("exact", r, Fraction(1, 4), "c"), "c"),
+    (lambda r: rs._lt_lambda("exact", r, (Fraction(1, 4), Fraction(1, 3)), "c"), "c"),
+    (lambda r: rs._covered("exact", r, Fraction(1, 4), "c"), "c"),
+    (lambda r: rs._attains("exact", r, Fraction(1, 4), "c"), "c"),
+])
+def test_modulus_decisions_pass_the_claim_name(monkeypatch, call, name):
+    """The claim's name reaches the exact sign test (kills _lt_lambda 4, 16, 31, _covered 5, _attains 5)."""
+    _named_sign(monkeypatch)
+    with pytest.raises(CheckFailure, match=f"^claim {name}: sign$"):
+        call(_root(F5, IRR))
+
+
+def test_lt_lambda_upper_end_for_an_exact_root(monkeypatch):
+    """lambda an interval: |root| < lo proves True, |root| >= hi proves False, else None; the upper end's
+    test names the claim (kills _lt_lambda 28, 31)."""
+    lam = (Fraction(1, 4), Fraction(1, 2))
+    assert rs._lt_lambda("exact", _root(F5, Fraction(3, 4)), lam, "c") is False
+    assert rs._lt_lambda("exact", _root(F5, Fraction(1, 8)), lam, "c") is True
+    assert rs._lt_lambda("exact", _root(F5, Fraction(1, 3)), lam, "c") is None
+    calls = []
+    monkeypatch.setattr(rs, "_lt", lambda kind, obj, t, name: calls.append((kind, t, name)))        # None: undecided
+    assert rs._lt_lambda("exact", "obj", lam, "c") is None
+    assert calls == [("exact", Fraction(1, 4), "c"), ("exact", Fraction(1, 2), "c")]
+
+
+def test_lt_lambda_lower_end_zero_never_proves():
+    """|x| < t is never proven for t <= 0, so the guard lam[0] > 0 only saves work (_lt_lambda 10, 11 are
+    equivalent): _lt at t = 0 is never True, for exact roots and discs."""
+    assert rs._lt("exact", _root(F5, Fraction(0)), Fraction(0), "c") is False
+    assert rs._lt("exact", _root(F5, IRR), Fraction(0), "c") is False
+    f = rs._Factor([F5.one, F5.one], 1, [(Fraction(0), Fraction(0), Fraction(0))], True)
+    assert rs._lt("disc", (f, 0), Fraction(0), "c") is not True
+
+
+@pytest.mark.parametrize("fn,args", [
+    (rs._dominance, None), (rs._below_quarter, None), (rs._check_bounds, None)])
+def test_spectral_steps_pass_their_claim_names(monkeypatch, fn, args):
+    """_dominance decides under c1_spectrum, _below_quarter and _check_bounds under
+    bounded_curvature_spectrum (kills _dominance 13, 18, 19, _below_quarter 43, 48, 49, _check_bounds 1-3,
+    10, 19, 32, 43)."""
+    _named_sign(monkeypatch)
+    r = _root(F5, IRR)
+    lam = rs._Lambda(5)
+    lam.value, lam.key = Fraction(1, 2), "K"
+    name = "c1_spectrum" if fn is rs._dominance else "bounded_curvature_spectrum"
+    with pytest.raises(CheckFailure, match=f"^claim {name}: sign$"):
+        if fn is rs._check_bounds:
+            fn([SimpleNamespace(nu=2, bound=Fraction(1, 2))], {2: [("exact", r)]})
+        else:
+            fn([(2, ("e", 0), "exact", r, 1)], lam)
+
+
+def test_check_bounds_messages_and_a_block_without_other_roots(monkeypatch):
+    """A block whose every root is 1, 1/4 or lambda records the bound 0, and only 0; the rejections name the
+    block and show the bound (kills _check_bounds 1-3, 6, 8, 10, 24, 38, 51-53)."""
+    assert rs._check_bounds([SimpleNamespace(nu=0, bound=Fraction(0))], {}) is None
+    with pytest.raises(CheckFailure) as info:
+        rs._check_bounds([SimpleNamespace(nu=3, bound=Fraction(1, 2))], {})
+    assert str(info.value) == ("claim bounded_curvature_spectrum: block 3: recorded max_other_modulus 1/2 exceeds "
+                               "the largest modulus")
+    with pytest.raises(CheckFailure) as info:
+        rs._check_bounds([SimpleNamespace(nu=1, bound=Fraction(1, 4))], {1: [("exact", _root(F5, Fraction(1, 3)))]})
+    assert str(info.value) == ("claim bounded_curvature_spectrum: block 1: recorded max_other_modulus 1/4 is not an "
+                               "upper bound of the moduli")
+    assert rs._check_bounds([SimpleNamespace(nu=1, bound=Fraction(1, 3))], {1: [("exact", _root(F5, Fraction(1, 3)))]}) is None
+
+
+# ------------------------------------------------------------------ _dominance, _eigenvalues
+
+
+def _dom_lam(value, key="K"):
+    lam = rs._Lambda(5)
+    lam.value, lam.key, lam.partner = value, key, (4, key)
+    return lam
+
+
+def test_dominance_tests_every_other_root():
+    """Every eigenvalue other than 1 and lambda is compared with lambda, multiplicity 1 included; a root of
+    modulus >= lambda gives False (kills _dominance 1, 34)."""
+    items = [(1, "K", "exact", _root(F5, Fraction(1, 2)), 1), (4, "K", "exact", _root(F5, Fraction(1, 2)), 1),
+             (0, ("e", 0), "exact", _root(F5, Fraction(1)), 1), (2, ("e", 1), "exact", _root(F5, Fraction(3, 5)), 1),
+             (3, ("e", 1), "exact", _root(F5, Fraction(1, 5)), 2), (1, "K", "exact", _root(F5, Fraction(1, 2)), 1)]
+    assert rs._dominance(items[:5], _dom_lam(Fraction(1, 2))) == [False, True]
+    assert rs._dominance(items[:2], _dom_lam(None)) == []
+    # lambda of multiplicity 2 in block 1: one copy is another eigenvalue of modulus lambda, not below it
+    assert rs._dominance([(1, "K", "exact", _root(F5, Fraction(1, 2)), 2)], _dom_lam(Fraction(1, 2))) == [False]
+
+
+def test_dominance_needs_lambda_below_one():
+    """An interval candidate whose upper end is not < 1 leaves "lambda < 1" undecided (kills _dominance 5-9)."""
+    for hi, undecided in ((Fraction(1), ["lambda < 1"]), (Fraction(3, 2), ["lambda < 1"]), (Fraction(9, 10), [])):
+        lam = _dom_lam((Fraction(1, 2), hi))
+        rs._dominance([], lam)
+        assert lam.undecided == undecided
+
+
+def _eig_block(nu, items):
+    return SimpleNamespace(nu=nu, items=lambda: items)
+
+
+def test_eigenvalues_remove_one_centre_zero_from_each_block_but_block_0():
+    """Block 0 keeps its eigenvalues (the centre is an unknown there); each other block has one exact zero
+    removed, and lacking one is refused by name; the total must be 42N + 1 (kills _eigenvalues 4, 19, 20,
+    24, 25, 27, 28, 39-43)."""
+    zero, half = _root(F5, Fraction(0)), _root(F5, Fraction(1, 2))
+    b0 = _eig_block(0, [("a", "exact", half, 43)])
+    b1 = _eig_block(1, [("z", "exact", zero, 1), ("a", "exact", half, 42)])
+    items = rs._eigenvalues([b0, b1], 2)
+    assert items == [(0, "a", "exact", half, 43), (1, "a", "exact", half, 42)]
+    with pytest.raises(CheckFailure) as info:
+        rs._eigenvalues([b0, _eig_block(1, [("a", "exact", half, 43)])], 2)
+    assert str(info.value) == "claim block_spectra: block 1: no exact zero eigenvalue for the centre"
+    with pytest.raises(CheckFailure) as info:
+        rs._eigenvalues([b0, _eig_block(1, [("z", "exact", zero, 1), ("a", "exact", half, 41)])], 2)
+    assert str(info.value) == "claim block_spectra: S^[N] does not have 42N+1 eigenvalues"
+
+
+# ------------------------------------------------------------------ _sign
+
+
+def test_sign_of_a_tiny_positive_irrational():
+    """v = (4/5) sqrt 2 2^-128, about 1.13 2^-128: its first enclosure has lo = 1 on the grid 2^-128, and
+    the sign is +1 (kills _sign 24, which answered -1 for lo = 1)."""
+    v = (F8.zeta(1) + F8.zeta(-1)) * Fraction(4, 5 << 128)
+    assert enclose_grid(v, 128)[0] == 1
+    assert rs._sign(v, "c") == 1 and rs._sign(-v, "c") == -1
+
+
+def test_sign_interval_ends_at_zero_mean_the_same_sign():
+    """An irrational v is not 0, so an enclosure [0, hi] already means v > 0 and [lo, 0] means v < 0; the
+    checker sharpens instead (same sign: _sign 16, 18, 19, 23 are equivalent).  Checked: values whose first
+    enclosure touches 0 get the sign of v."""
+    for s in (1, -1):
+        v = (F8.zeta(1) + F8.zeta(-1)) * Fraction(s, 3 << 130)           # |v| < 2^-128: encloses 0 at 128 bits
+        lo, hi = enclose_grid(v, 128)[:2]
+        assert lo <= 0 <= hi and rs._sign(v, "c") == s
+
+
+# ------------------------------------------------------------------ _replay_factor (steps 3-5 of one factor)
+
+Q = field(1)
+
+
+def _poly(*coeffs):
+    return [Q(Fraction(c)) for c in coeffs]
+
+
+class _NoModular:
+    """A modular certificate that never applies, so coprimality is decided by Euclid over Q."""
+
+    def coprime(self, f, g):
+        return False
+
+
+def _fd(coeffs, discs, degree=None, real=True, mu=None, real_proven=None, prec=64, disjoint=True):
+    dds = [SimpleNamespace(disc=d, mu=(mu[i] if mu else abs(d[0]) + abs(d[1]) + d[2]),
+                           real_proven=(real_proven[i] if real_proven else d[1] == 0 and real))
+           for i, d in enumerate(discs)]
+    return SimpleNamespace(coeffs=coeffs, mult=1, degree=len(coeffs) - 1 if degree is None else degree, real=real,
+                           sources=[0], discs=dds, disjoint=disjoint, prec=prec)
+
+
+C = Fraction(1592262918131443, 1 << 50)           # a dyadic approximation of sqrt 2 (error < 2^-50)
+SQRT2_DISCS = [(C, Fraction(0), Fraction(1, 1 << 45)), (-C, Fraction(0), Fraction(1, 1 << 45))]
+I_DISCS = [(Fraction(0), Fraction(1), Fraction(0)), (Fraction(0), Fraction(-1), Fraction(0))]
+
+
+def _replay(fd, roots=(), factors=(), rest=None):
+    return rs._replay_factor(fd, 0, list(roots), [rest or fd.coeffs], list(factors), _NoModular(), Q, "block 1")
+
+
+def _replay_failure(*args, **kw):
+    with pytest.raises(CheckFailure) as info:
+        _replay(*args, **kw)
+    return str(info.value)
+
+
+def test_replay_factor_accepts_a_genuine_factor():
+    """x^2 - 2 with discs around +-sqrt 2, x^2 + 1 with point discs at +-i, x - 3 (degree 1) and x^2 - x with
+    a point disc at 0 whose modulus_upper is its radius: accepted (kills _replay_factor 15, 16, 116, 120)."""
+    f = _replay(_fd(_poly(-2, 0, 1), SQRT2_DISCS))
+    assert f.degree == 2 and f.real and f.ok
+    _replay(_fd(_poly(1, 0, 1), I_DISCS, mu=[Fraction(1), Fraction(1)]))              # |centre| + 0 = 1 exactly
+    _replay(_fd(_poly(-3, 1), [(Fraction(3), Fraction(0), Fraction(0))]))
+    _replay(_fd(_poly(0, -1, 1), [(Fraction(0), Fraction(0), Fraction(0)), (Fraction(1), Fraction(0), Fraction(0))],
+                mu=[Fraction(0), Fraction(1)]))
+
+
+@pytest.mark.parametrize("fd,kw,message", [
+    (_fd(_poly(-4, 0, 2), SQRT2_DISCS), {}, "not monic of the recorded degree"),
+    (_fd(_poly(-2, 0, 1), SQRT2_DISCS, degree=3), {}, "not monic of the recorded degree"),
+    (_fd(_poly(-2, 0, 1), SQRT2_DISCS, real=False), {}, "real_coefficients is wrong"),
+    (_fd(_poly(1, -Fraction(5, 2), 1), [(Fraction(2), Fraction(0), Fraction(0)), (Fraction(1, 2), Fraction(0), Fraction(0))]),
+     {"roots": [_root(Q, Fraction(1, 2))]}, "has the exact root 1/2"),
+    (_fd(_poly(4, 0, -4, 0, 1), SQRT2_DISCS * 2), {}, "not squarefree"),
+    (_fd(_poly(-2, 0, 1), SQRT2_DISCS), {"factors": [rs._Factor(_poly(-2, 0, 1), 1, SQRT2_DISCS, True)],
+                                          "rest": _poly(4, 0, -4, 0, 1)}, "not coprime with factor 0"),
+    (_fd(_poly(1, 0, 1), I_DISCS, mu=[Fraction(1, 2), Fraction(1)]), {},
+     "disc 0: recorded modulus_upper 1/2 < |centre| + radius"),
+    (_fd(_poly(1, 0, 1), I_DISCS, real_proven=[True, False]), {}, "disc 0: recorded real_proven True does not replay"),
+])
+def test_replay_factor_rejections_by_whole_message(fd, kw, message):
+    """Each step of one factor refuses by the claim's name, the factor and the datum (kills _replay_factor 8, 9,
+    13, 14, 25, 26, 46, 47, 58, 59, 72, 73, 110, 111, 115, 117, 121, 124, 126)."""
+    assert _replay_failure(fd, **kw) == f"claim block_spectra: block 1: factor 0: {message}"
+
+
+def test_replay_factor_smith_test_starts_at_the_recorded_precision():
+    """Smith's test is tried from the recorded prec + 64 bits, doubling up to MAX_PREC: a disc that needs more
+    than 3000 bits passes when the factor records prec 4000 and fails when it records 2000 (2064, then
+    4128 > MAX_PREC); a start at 128 bits would reach 4096 (kills _replay_factor 87)."""
+    from math import isqrt
+    c = Fraction(isqrt(2 << 6000), 1 << 3000)                             # sqrt 2 to 3000 bits
+    discs = [(c, Fraction(0), Fraction(1, 1 << 2995)), (-c, Fraction(0), Fraction(1, 1 << 2995))]
+    assert _replay(_fd(_poly(-2, 0, 1), discs, prec=4000)).ok
+    assert "Smith's radius exceeds the recorded radius" in _replay_failure(_fd(_poly(-2, 0, 1), discs, prec=2000))
