@@ -445,6 +445,14 @@ def test_sign_of_a_tiny_positive_irrational():
     assert rs._sign(v, "c") == 1 and rs._sign(-v, "c") == -1
 
 
+def test_sign_decided_at_the_precision_cap():
+    """v = (4/5) sqrt 2 2^-4096: every enclosure below MAX_PREC = 4096 bits contains 0, the one at 4096 bits
+    has lo = 1, and that decides +1 (kills _sign 17, which needs lo > 1 and fails closed at the cap)."""
+    v = (F8.zeta(1) + F8.zeta(-1)) * Fraction(4, 5 << 4096)
+    assert enclose_grid(v, 2048)[0] <= 0 and enclose_grid(v, 4096)[0] == 1
+    assert rs._sign(v, "c") == 1 and rs._sign(-v, "c") == -1
+
+
 def test_sign_interval_ends_at_zero_mean_the_same_sign():
     """An irrational v is not 0, so an enclosure [0, hi] already means v > 0 and [lo, 0] means v < 0; the
     checker sharpens instead (same sign: _sign 16, 18, 19, 23 are equivalent).  Checked: values whose first
@@ -533,3 +541,18 @@ def test_replay_factor_smith_test_starts_at_the_recorded_precision():
     discs = [(c, Fraction(0), Fraction(1, 1 << 2995)), (-c, Fraction(0), Fraction(1, 1 << 2995))]
     assert _replay(_fd(_poly(-2, 0, 1), discs, prec=4000)).ok
     assert "Smith's radius exceeds the recorded radius" in _replay_failure(_fd(_poly(-2, 0, 1), discs, prec=2000))
+
+
+def test_check_product_multiplies_every_rest_back():
+    """prod_k R_k = prod_f f^mult (a linear R_k too), and the multiplicities sum to 43; the rejection names
+    the claim and the block (kills _check_product 10, 23, 24, 29, 30; 4 and 9 multiply by R_k = 1 as well,
+    the same product: equivalent)."""
+    rec = SimpleNamespace(total=43)
+    roots = [_root(Q, Fraction(1, 2), 41)]
+    rs._check_product(rec, roots, [_poly(-2, 0, 1), _poly(1)], [rs._Factor(_poly(-2, 0, 1), 1, [], True)], Q, "block 1")
+    rs._check_product(rec, [_root(Q, Fraction(1, 2), 42)], [_poly(-3, 1)], [rs._Factor(_poly(-3, 1), 1, [], True)], Q,
+                      "block 1")
+    with pytest.raises(CheckFailure) as info:
+        rs._check_product(rec, roots, [_poly(-2, 0, 1)], [rs._Factor(_poly(-3, 0, 1), 1, [], True)], Q, "block 1")
+    assert str(info.value) == ("claim block_spectra: block 1: the recorded factorisation does not multiply back to "
+                               "the characteristic polynomial")
