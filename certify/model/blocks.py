@@ -18,9 +18,8 @@ a :class:`Block`: dense rows of field elements plus the sparsity pattern, which 
 structural (an entry is zero exactly when ``is_zero()`` says so).
 """
 
-from dataclasses import dataclass
-
 import math
+from dataclasses import dataclass
 
 from flint import acb_mat, ctx, fmpq_poly, fmpz_poly
 
@@ -159,9 +158,10 @@ def _shifted_sum(summands, shift, M):
 
 def _grouped_terms(weights, stencils=None):
     """Per row i, in column order: (j, value, terms) with terms = :func:`_summands` of
-    [(k, polynomial in zeta of R_k[i][j])], R_k[i][j] the sum of the weights of the stencil terms (value, k, j); ``value`` is that sum when it
-    does not depend on nu (only sector k = 0 contributes), else None.  The centre column (j = 0) is
-    the sum over all sectors (it is used for nu = 0 only, (3.3))."""
+    [(k, polynomial in zeta of R_k[i][j])], R_k[i][j] the sum of the weights of the stencil terms
+    (value, k, j); ``value`` is that sum when it does not depend on nu (only sector k = 0
+    contributes), else None.  The centre column (j = 0) is the sum over all sectors (it is used for
+    nu = 0 only, (3.3))."""
     stencils = stencils or _sector_stencils(weights)
     out = []
     for terms in stencils:
