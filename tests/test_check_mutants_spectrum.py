@@ -556,3 +556,49 @@ def test_check_product_multiplies_every_rest_back():
         rs._check_product(rec, roots, [_poly(-2, 0, 1)], [rs._Factor(_poly(-3, 0, 1), 1, [], True)], Q, "block 1")
     assert str(info.value) == ("claim block_spectra: block 1: the recorded factorisation does not multiply back to "
                                "the characteristic polynomial")
+
+
+def test_check_product_total_message():
+    """The multiplicities must sum to 43 (the block's size) and to the recorded total (kills _check_product
+    31, 32, 34, 35, 41, 42)."""
+    f = rs._Factor(_poly(-2, 0, 1), 1, [], True)
+    with pytest.raises(CheckFailure) as info:
+        rs._check_product(SimpleNamespace(total=43), [_root(Q, Fraction(1, 2), 40)], [_poly(-2, 0, 1)], [f], Q, "block 2")
+    assert str(info.value) == "claim block_spectra: block 2: multiplicities sum to 42 (recorded 43), not 43"
+    with pytest.raises(CheckFailure) as info:
+        rs._check_product(SimpleNamespace(total=42), [_root(Q, Fraction(1, 2), 41)], [_poly(-2, 0, 1)], [f], Q, "block 2")
+    assert str(info.value) == "claim block_spectra: block 2: multiplicities sum to 43 (recorded 42), not 43"
+
+
+# ------------------------------------------------------------------ _read_disc
+
+
+def _ball(m, e, r=0, f=0):
+    return {"mid": [m, e], "rad": [r, f]}
+
+
+def test_read_disc_radius_absorbs_every_recorded_radius():
+    """The disc the checker tests is centred at the recorded midpoints with radius r + rad(r) + rad(x) +
+    rad(y): the uncertainty of the recorded centre and radius widen it (kills _read_disc 77-79)."""
+    dd = {"centre": {"re": _ball(3, -2, 1, -10), "im": _ball(-1, -3, 1, -12)}, "radius": _ball(1, -6, 1, -11),
+          "modulus_upper": "0.9", "real_proven": False}
+    got = rs._read_disc(dd, "d")
+    assert got.disc == (Fraction(3, 4), Fraction(-1, 8), Fraction(1, 64) + Fraction(1, 2048) + Fraction(1, 1024)
+                        + Fraction(1, 4096))
+    assert got.mu == Fraction(9, 10) and got.real_proven is False
+
+
+@pytest.mark.parametrize("drop,message", [
+    ("radius", "d: missing 'radius'"), ("modulus_upper", "d: missing 'modulus_upper'"),
+    ("centre.im", "d centre: missing 'im'"), ("centre.re", "d centre: missing 're'")])
+def test_read_disc_missing_fields_by_name(drop, message):
+    """Each missing field of a disc is named with the disc (kills _read_disc 2, 5, 6, 17, 20, 21)."""
+    dd = {"centre": {"re": _ball(3, -2), "im": _ball(0, 0)}, "radius": _ball(1, -6), "modulus_upper": "0.8",
+          "real_proven": True}
+    if "." in drop:
+        del dd["centre"][drop.split(".")[1]]
+    else:
+        del dd[drop]
+    with pytest.raises(CheckFailure) as info:
+        rs._read_disc(dd, "d")
+    assert str(info.value) == message
