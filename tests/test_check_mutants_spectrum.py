@@ -604,3 +604,19 @@ def test_read_disc_missing_fields_by_name(drop, message):
     with pytest.raises(CheckFailure) as info:
         rs._read_disc(dd, "d")
     assert str(info.value) == message
+
+
+def test_check_bounds_attainment_names_the_claim(monkeypatch):
+    """After the bound is proven (|v| <= bound), its attainment |v| >= bound / (1 + TIGHT) is decided under
+    bounded_curvature_spectrum too (kills _check_bounds 43)."""
+    calls = []
+
+    def sign(v, name):
+        calls.append(name)
+        if len(calls) > 1:
+            raise CheckFailure(f"claim {name}: sign")
+        return -1                                   # |v|^2 - bound^2 < 0: the bound is proven
+    monkeypatch.setattr(rs, "_sign", sign)
+    with pytest.raises(CheckFailure, match="^claim bounded_curvature_spectrum: sign$"):
+        rs._check_bounds([SimpleNamespace(nu=2, bound=Fraction(1, 2))], {2: [("exact", _root(F5, IRR))]})
+    assert calls == ["bounded_curvature_spectrum", "bounded_curvature_spectrum"]
