@@ -536,12 +536,13 @@ def test_replay_factor_smith_test_starts_at_the_recorded_precision():
     """Smith's test is tried from the recorded prec + 64 bits, doubling up to MAX_PREC: a disc that needs more
     than 3000 bits passes when the factor records prec 4000 and fails when it records 2000 (2064, then
     4128 > MAX_PREC), and from 1984 (2048, then MAX_PREC itself); a start at 128 bits would reach 4096 (kills
-    _replay_factor 87, _smith_failure 99, 138)."""
+    _replay_factor 87, _smith_failure 96, 97, 99, 138; with prec 64 the schedule is 128, ..., 4096)."""
     from math import isqrt
     c = Fraction(isqrt(2 << 6000), 1 << 3000)                             # sqrt 2 to 3000 bits
     discs = [(c, Fraction(0), Fraction(1, 1 << 2995)), (-c, Fraction(0), Fraction(1, 1 << 2995))]
     assert _replay(_fd(_poly(-2, 0, 1), discs, prec=4000)).ok
     assert _replay(_fd(_poly(-2, 0, 1), discs, prec=1984)).ok           # 2048, then 4096 = MAX_PREC itself
+    assert _replay(_fd(_poly(-2, 0, 1), discs, prec=64)).ok             # 128, 256, ..., 4096
     assert "Smith's radius exceeds the recorded radius" in _replay_failure(_fd(_poly(-2, 0, 1), discs, prec=2000))
 
 
