@@ -621,3 +621,21 @@ def test_check_bounds_attainment_names_the_claim(monkeypatch):
     with pytest.raises(CheckFailure, match="^claim bounded_curvature_spectrum: sign$"):
         rs._check_bounds([SimpleNamespace(nu=2, bound=Fraction(1, 2))], {2: [("exact", _root(F5, IRR))]})
     assert calls == ["bounded_curvature_spectrum", "bounded_curvature_spectrum"]
+
+
+# ------------------------------------------------------------------ _Modular.coprime
+
+
+def test_modular_coprime_leading_coefficients_and_bad_denominators():
+    """In Q(i) -> F_5 (i -> 2): x^2 + 1 and x^2 - 2 are coprime mod 5 (2 is not a square mod 5), decided by
+    Euclid mod p although their x-coefficients are 0; a coefficient with denominator 5 has no image, and then
+    the certificate does not apply (False, no error) (kills _Modular.coprime 6, 13)."""
+    F4 = field(4)
+    poly = lambda *cs: [F4(Fraction(c)) for c in cs]
+    mod = rs._Modular(5, 2, 4)
+    assert mod.valid
+    assert mod.coprime(poly(1, 0, 1), poly(-2, 0, 1)) is True
+    assert mod.coprime(poly(-2, 0, 1), poly(1, 0, 1)) is True
+    assert mod.coprime(poly(Fraction(1, 5), 1), poly(-2, 0, 1)) is False
+    assert mod.coprime(poly(-2, 0, 1), poly(Fraction(1, 5), 1)) is False
+    assert mod.coprime(poly(-2, 0, 1), poly(-2, 0, 1)) is False              # a common root
