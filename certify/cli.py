@@ -379,6 +379,8 @@ def run(args):
     ok = sum(1 for r in rows if r[2]["certified"])
     if args.json:
         print(json.dumps(_json_rows(rows, errors), indent=1, sort_keys=True))
+    elif errors and not rows:                   # nothing was computed: the one-line errors are the whole answer
+        return 2
     else:
         print(format_table(rows))
         print(f"\n{ok} of {len(rows)} valences certified; {computed} computed in {wall:.1f} s "

@@ -170,6 +170,7 @@ def test_bad_input_through_the_command_line(tmp_path, text, message):
     assert status == 2
     lines = stderr.getvalue().splitlines()
     assert len(lines) == 1 and lines[0].startswith("certify: error: ") and message in lines[0], lines
+    assert stdout.getvalue() == ""                  # no empty table: the error is the whole answer
     assert not out.exists() or not any(out.rglob("*"))
 
 
