@@ -80,3 +80,44 @@ def test_summary_reason_for_regularity_lists_both_routes():
     results = _all_true(5, convergence=False, regularity="not proven")
     assert dc.summary_reason(results, reasons, 5) == "convergence: C"
     assert dc.summary_reason(_all_true(5), reasons, 5) == ""
+
+
+# ------------------------------------------------------------------ certify.check.envelope (run 5)
+
+import json as _json
+
+from certify.check import envelope
+from certify.check.errors import CheckFailure
+
+
+def _envelope_failure(path):
+    with pytest.raises(CheckFailure) as info:
+        envelope.read_envelope(path)
+    return str(info.value)
+
+
+def test_read_envelope_reads_at_most_the_limit_from_an_endless_file(monkeypatch):
+    """/dev/zero has size 0 for stat; the reader stops one byte past the limit (kills read_envelope 10, which
+    reads without a bound and never returns; 12 reads one byte more: equivalent)."""
+    monkeypatch.setattr(envelope, "MAX_FILE_BYTES", 1000)
+    assert _envelope_failure("/dev/zero") == "file exceeds the limit of 1000 bytes"
+
+
+def test_read_envelope_messages(tmp_path):
+    """Each rejection of the envelope by its whole message (kills read_envelope 14, 24, 25, 34, 48, 55; 21
+    names the same codec: equivalent)."""
+    assert _envelope_failure(tmp_path / "missing.json") == "cannot read (No such file or directory)"
+    p = tmp_path / "a.json"
+    p.write_text("{")
+    assert _envelope_failure(p) == ("not a JSON file (truncated or corrupted): Expecting property name enclosed in "
+                                    "double quotes: line 1 column 2 (char 1)")
+    p.write_text("[" + "7" * 5000 + "]")
+    message = _envelope_failure(p)
+    assert message.startswith("not a JSON file (truncated or corrupted): ")
+    assert len(message) == len("not a JSON file (truncated or corrupted): ") + 120
+    p.write_text(_json.dumps({"x": 1}))
+    assert _envelope_failure(p) == "not a certify certificate (no 'certificate' object)"
+    p.write_text(_json.dumps({"certificate": {"schema": "s" * 100}}))
+    assert _envelope_failure(p) == f"unknown schema {'s' * 60!r} (expected {envelope.SCHEMA})"
+    p.write_text(_json.dumps({"certificate": {"schema": envelope.SCHEMA}, "content_sha256": "0" * 64}))
+    assert _envelope_failure(p) == "content_sha256 does not match the content (the file was edited or corrupted)"
