@@ -121,3 +121,77 @@ def test_read_envelope_messages(tmp_path):
     assert _envelope_failure(p) == f"unknown schema {'s' * 60!r} (expected {envelope.SCHEMA})"
     p.write_text(_json.dumps({"certificate": {"schema": envelope.SCHEMA}, "content_sha256": "0" * 64}))
     assert _envelope_failure(p) == "content_sha256 does not match the content (the file was edited or corrupted)"
+
+
+# ------------------------------------------------------------------ certify.check.decode (run 5)
+
+from certify.check import decode
+
+
+def _decode_failure(fn, *args, **kw):
+    with pytest.raises(CheckFailure) as info:
+        fn(*args, **kw)
+    return str(info.value)
+
+
+def test_decode_messages_show_40_characters():
+    """A rejected text is shown by its first 40 characters (kills ratio 18, 43, decimal 31, index_key 19,
+    string 19)."""
+    long = "x" * 50
+    assert _decode_failure(decode.ratio, long, "w") == f"w: {'x' * 40!r} is not a rational 'p' or 'p/q'"
+    zero = "1" * 45 + "/0"
+    assert _decode_failure(decode.ratio, zero, "w") == f"w: {zero[:40]!r} has a zero denominator"
+    neg = "-0." + "1" * 45
+    assert _decode_failure(decode.decimal, neg, "w", nonnegative=True) == f"w: {neg[:40]} is negative"
+    assert _decode_failure(decode.index_key, long, "w", 5) == f"w: {'x' * 40!r} is not an index written as 0, 1, 2, ..."
+    assert _decode_failure(decode.string, long, "w", allowed=("a", "b")) == f"w: {'x' * 40!r} is not one of ['a', 'b']"
+
+
+def test_decimal_of_exactly_max_digits():
+    """A decimal of exactly MAX_DIGITS characters is read as a decimal (kills decimal 4; 8 splits at the
+    only '.' the pattern allows: equivalent)."""
+    n = decode.MAX_DIGITS - 2
+    text = "0." + "1" * n                                  # 0.11...1 = (10^n - 1) / (9 10^n)
+    assert decode.decimal(text, "w") == Fraction(10 ** n - 1, 9 * 10 ** n)
+
+
+def test_integers_bounds_lengths_and_messages():
+    """integers(): every entry an int within lo..hi (either bound may be absent), the list of the given length
+    and at most max_len long, each rejection by name (kills integers 2, 3, 7, 8, 13, 14, 16; 11, 15, 18 only
+    send more entries to integer(), which decides the same: equivalent)."""
+    assert decode.integers([1, -7], "w") == [1, -7]
+    assert decode.integers([1, 2], "w", lo=0) == [1, 2]
+    assert decode.integers([1, 2], "w", hi=5) == [1, 2]
+    assert _decode_failure(decode.integers, [-1], "w", 0, 5) == "w: -1 is outside 0..5"
+    assert _decode_failure(decode.integers, [6], "w", 0, 5) == "w: 6 is outside 0..5"
+    assert _decode_failure(decode.integers, [1, 2, 3], "w", length=2) == "w: 3 entries, 2 required"
+    assert _decode_failure(decode.integers, [1, 2, 3], "w", max_len=2).startswith("w: ")
+    assert _decode_failure(decode.integers, "12", "w").startswith("w: ")
+
+
+# ------------------------------------------------------------------ certify.check.intervals (run 5)
+
+
+def test_raw_check_message():
+    """Kills _raw_check 8-11 (the message of an infinite or NaN endpoint)."""
+    with pytest.raises(ArithmeticError, match=r"^interval endpoint is infinite or NaN$"):
+        intervals._raw_check(mpmath.inf._mpf_)
+
+
+def test_real_interval_stops_at_the_first_precision_that_excludes_zero():
+    """x = sqrt 2 - q with a rational q within 2^-80 of sqrt 2: the 64-bit enclosure contains 0, the
+    128-bit one does not, and real_interval returns that one, not a later one (kills real_interval 9), with
+    enclose at its default precision 128 (kills enclose 1).  real_interval 8 and 10 differ only when an
+    enclosure ends exactly at 0: not analysed (run 5 is partial)."""
+    from math import isqrt
+    from certify.model.field import field
+    F8 = field(8)
+    q = Fraction(isqrt(2 << 160), 1 << 80)
+    for s in (1, -1):
+        x = ((F8.zeta(1) + F8.zeta(-1)) - q) * s
+        lo64, hi64 = intervals.enclose(x, 64).re
+        assert lo64 < 0 < hi64
+        assert intervals.real_interval(x) == intervals.enclose(x, 128).re
+        lo, hi = intervals.real_interval(x)
+        assert (lo > 0) if s > 0 else (hi < 0)
+    assert (intervals.enclose(x).re, intervals.enclose(x).im) == (intervals.enclose(x, 128).re, intervals.enclose(x, 128).im)
