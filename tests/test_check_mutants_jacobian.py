@@ -18,7 +18,7 @@ from certify.check.intervals import Box
 from certify.check.replay import Replay
 from certify.model.field import field
 
-from test_check_jacobian import _record
+from test_check_jacobian import _record, _replay
 
 LIMIT = R.MAX_TREE_CHARS            # 2^20: the bound of every recorded count
 
@@ -29,14 +29,9 @@ def genuine():
 
 
 def _message(record, edit=None, claim_edit=None):
-    w, claim, content = record
-    content, claim = copy.deepcopy(content), copy.deepcopy(claim)
-    if edit:
-        edit(content["jacobian"])
-    if claim_edit:
-        claim_edit(claim)
+    """The one-line rejection of the replay (test_check_jacobian._replay) of an edited record."""
     with pytest.raises(CheckFailure) as info:
-        R.replay_jacobian(Replay(content, w), claim)
+        _replay(record, edit, claim_edit)
     return str(info.value)
 
 

@@ -66,9 +66,9 @@ def test_pick_lambda_without_a_name_takes_the_largest():
 # ------------------------------------------------------------------ _lambda_exact
 
 
-def _lam(N=5, partner="K"):
+def _lam(N=5, partner="K", value=None):
     lam = rs._Lambda(N)
-    lam.key, lam.partner = "K", (lam.nu2, partner)
+    lam.key, lam.partner, lam.value = "K", (lam.nu2, partner), value
     return lam
 
 
@@ -351,16 +351,14 @@ def test_lt_lambda_lower_end_zero_never_proves():
     assert rs._lt("disc", (f, 0), Fraction(0), "c") is not True
 
 
-@pytest.mark.parametrize("fn,args", [
-    (rs._dominance, None), (rs._below_quarter, None), (rs._check_bounds, None)])
-def test_spectral_steps_pass_their_claim_names(monkeypatch, fn, args):
+@pytest.mark.parametrize("fn", [rs._dominance, rs._below_quarter, rs._check_bounds])
+def test_spectral_steps_pass_their_claim_names(monkeypatch, fn):
     """_dominance decides under c1_spectrum, _below_quarter and _check_bounds under
     bounded_curvature_spectrum (kills _dominance 13, 18, 19, _below_quarter 43, 48, 49, _check_bounds 1-3,
     10, 19, 32, 43)."""
     _named_sign(monkeypatch)
     r = _root(F5, IRR)
-    lam = rs._Lambda(5)
-    lam.value, lam.key = Fraction(1, 2), "K"
+    lam = _lam(value=Fraction(1, 2))
     name = "c1_spectrum" if fn is rs._dominance else "bounded_curvature_spectrum"
     with pytest.raises(CheckFailure, match=f"^claim {name}: sign$"):
         if fn is rs._check_bounds:
@@ -387,28 +385,22 @@ def test_check_bounds_messages_and_a_block_without_other_roots(monkeypatch):
 # ------------------------------------------------------------------ _dominance, _eigenvalues
 
 
-def _dom_lam(value, key="K"):
-    lam = rs._Lambda(5)
-    lam.value, lam.key, lam.partner = value, key, (4, key)
-    return lam
-
-
 def test_dominance_tests_every_other_root():
     """Every eigenvalue other than 1 and lambda is compared with lambda, multiplicity 1 included; a root of
     modulus >= lambda gives False (kills _dominance 1, 34)."""
     items = [(1, "K", "exact", _root(F5, Fraction(1, 2)), 1), (4, "K", "exact", _root(F5, Fraction(1, 2)), 1),
              (0, ("e", 0), "exact", _root(F5, Fraction(1)), 1), (2, ("e", 1), "exact", _root(F5, Fraction(3, 5)), 1),
              (3, ("e", 1), "exact", _root(F5, Fraction(1, 5)), 2), (1, "K", "exact", _root(F5, Fraction(1, 2)), 1)]
-    assert rs._dominance(items[:5], _dom_lam(Fraction(1, 2))) == [False, True]
-    assert rs._dominance(items[:2], _dom_lam(None)) == []
+    assert rs._dominance(items[:5], _lam(value=Fraction(1, 2))) == [False, True]
+    assert rs._dominance(items[:2], _lam(value=None)) == []
     # lambda of multiplicity 2 in block 1: one copy is another eigenvalue of modulus lambda, not below it
-    assert rs._dominance([(1, "K", "exact", _root(F5, Fraction(1, 2)), 2)], _dom_lam(Fraction(1, 2))) == [False]
+    assert rs._dominance([(1, "K", "exact", _root(F5, Fraction(1, 2)), 2)], _lam(value=Fraction(1, 2))) == [False]
 
 
 def test_dominance_needs_lambda_below_one():
     """An interval candidate whose upper end is not < 1 leaves "lambda < 1" undecided (kills _dominance 5-9)."""
     for hi, undecided in ((Fraction(1), ["lambda < 1"]), (Fraction(3, 2), ["lambda < 1"]), (Fraction(9, 10), [])):
-        lam = _dom_lam((Fraction(1, 2), hi))
+        lam = _lam(value=(Fraction(1, 2), hi))
         rs._dominance([], lam)
         assert lam.undecided == undecided
 
