@@ -195,3 +195,20 @@ def test_real_interval_stops_at_the_first_precision_that_excludes_zero():
         lo, hi = intervals.real_interval(x)
         assert (lo > 0) if s > 0 else (hi < 0)
     assert (intervals.enclose(x).re, intervals.enclose(x).im) == (intervals.enclose(x, 128).re, intervals.enclose(x, 128).im)
+
+
+def test_real_interval_refines_an_enclosure_that_ends_exactly_at_zero():
+    """x = sqrt 2 - r with r the lower (upper) end of the 64-bit enclosure of sqrt 2: x > 0 (x < 0) and its
+    64-bit enclosure is [0, h] ([-h, 0]) exactly, which does not decide the sign; real_interval must go on
+    to 128 bits (kills real_interval 8: lo >= 0, and 10: hi <= 0, which stop at the closed end)."""
+    from certify.model.field import field
+    F8 = field(8)
+    s2 = F8.zeta(1) + F8.zeta(-1)
+    lo64, hi64 = intervals.enclose(s2, 64).re
+    for r, positive in ((lo64, True), (hi64, False)):
+        x = s2 - F8(r)
+        e_lo, e_hi = intervals.enclose(x, 64).re
+        assert (e_lo == 0 < e_hi) if positive else (e_lo < 0 == e_hi)
+        lo, hi = intervals.real_interval(x)
+        assert (lo, hi) == intervals.enclose(x, 128).re
+        assert (0 < lo) if positive else (hi < 0)
