@@ -631,3 +631,56 @@ def test_modular_coprime_leading_coefficients_and_bad_denominators():
     assert mod.coprime(poly(Fraction(1, 5), 1), poly(-2, 0, 1)) is False
     assert mod.coprime(poly(-2, 0, 1), poly(Fraction(1, 5), 1)) is False
     assert mod.coprime(poly(-2, 0, 1), poly(-2, 0, 1)) is False              # a common root
+
+
+# ------------------------------------------------------------------ run 6: derived blocks (step 6)
+# Mutant numbers of run 6 (commit 503a3a4+, docs/mutation-testing.md).
+
+
+def test_factor_conjugate_conjugates_coefficients_and_discs_and_keeps_the_rest():
+    """The conjugate factor: conjugated coefficients, discs mirrored in the real axis, the same
+    multiplicity and real_coefficients flag (kills _Factor.conjugate 4, 10: real lost or replaced by the
+    |centre|^2 list, and 14: discs not mirrored)."""
+    z = F8.zeta(1)
+    for real in (False, True):
+        f = rs._Factor([z, F8.one], 2, [(Fraction(1, 2), Fraction(1, 4), Fraction(1, 8))], real)
+        g = f.conjugate()
+        assert g.coeffs == [z.conj(), F8.one] and g.mult == 2
+        assert g.discs == [(Fraction(1, 2), Fraction(-1, 4), Fraction(1, 8))]
+        assert g.real is real and g.cc == [Fraction(5, 16)]
+
+
+def _view_record(root_value):
+    disc = SimpleNamespace(view=(Fraction(1, 3), Fraction(0), Fraction(1, 5), Fraction(0), Fraction(1, 99)))
+    factor = SimpleNamespace(degree=2, mult=1, sources=[3], prec=64, real=False, disjoint=True, discs=[disc])
+    roots = [SimpleNamespace(value=root_value, mult=1, by_piece={"1": 1}),
+             SimpleNamespace(value=F8(Fraction(1, 2)), mult=2, by_piece={"1": 2})]
+    return SimpleNamespace(roots=roots, factors=[factor], total=43)
+
+
+def test_conj_view_conjugates_only_when_asked():
+    """conj=True: every exact root conjugated (a rational one is its own conjugate), every disc centre
+    mirrored; conj=False: the record as it is (kills _conj_view 7-10, on an irrational exact root, which
+    no genuine certificate records)."""
+    z = F8.zeta(1)
+    rec = _view_record(z)
+    plain, mirrored = rs._conj_view(rec, False), rs._conj_view(rec, True)
+    assert [v for v, _, _ in plain["roots"]] == [z, F8(Fraction(1, 2))]
+    assert [v for v, _, _ in mirrored["roots"]] == [z.conj(), F8(Fraction(1, 2))]
+    assert plain["factors"][0][-1] == [(Fraction(1, 3), 0, Fraction(1, 5), 0, Fraction(1, 99))]
+    assert mirrored["factors"][0][-1] == [(Fraction(1, 3), 0, Fraction(-1, 5), 0, Fraction(1, 99))]
+    assert rs._conj_view(_view_record(z.conj()), False)["roots"] == mirrored["roots"]
+
+
+def test_derived_block_value_str_and_jordan_copy_are_checked_by_name():
+    """A derived block whose value_str is not its value, or whose Jordan data is not a copy of its
+    source's, is refused under block_spectra with the block named (kills _replay_derived 39, 40, 52, 53)."""
+    from test_replay_spectrum import _tampered, block
+
+    def value_str(c):
+        block(c, 4)["exact_roots"][0]["value_str"] = "0.5"
+    assert _tampered(value_str) == "claim block_spectra: block 4: value_str differs from the value"
+
+    def jordan(c):
+        block(c, 4)["jordan"]["1/2"]["derived_from"] = 2
+    assert _tampered(jordan) == "claim block_spectra: block 4: Jordan data is not a copy of block 1's"

@@ -13,7 +13,7 @@ from pathlib import Path
 from ..model.canonical import content_hash
 from .errors import CheckFailure
 
-__all__ = ["SCHEMA", "MAX_FILE_BYTES", "MAX_DEPTH", "depth_ok", "read_envelope"]
+__all__ = ["SCHEMA", "MAX_FILE_BYTES", "MAX_DEPTH", "depth_ok", "read_envelope", "read_document"]
 
 SCHEMA = "certify-certificate/1"
 MAX_FILE_BYTES = 256 << 20   # 256 MiB (the archive's largest file is 0.4 MB)
@@ -37,6 +37,14 @@ def depth_ok(doc):
 
 def read_envelope(path):
     """The parsed document of a certificate file whose envelope is intact; raises CheckFailure."""
+    return read_document(path, SCHEMA)
+
+
+def read_document(path, schema):
+    """The parsed document ``{"certificate": content, "content_sha256": ...}`` of a file of bounded size
+    and nesting whose content has the given ``schema`` and whose hash matches; raises CheckFailure
+    (the one reader of both kinds of certificate: valences, and the threshold of
+    :mod:`certify.check.replay_threshold`)."""
     path = Path(path)
     try:
         size = path.stat().st_size
@@ -59,8 +67,8 @@ def read_envelope(path):
     if not isinstance(doc, dict) or not isinstance(doc.get("certificate"), dict):
         raise CheckFailure("not a certify certificate (no 'certificate' object)")
     content = doc["certificate"]
-    if content.get("schema") != SCHEMA:
-        raise CheckFailure(f"unknown schema {str(content.get('schema'))[:60]!r} (expected {SCHEMA})")
+    if content.get("schema") != schema:
+        raise CheckFailure(f"unknown schema {str(content.get('schema'))[:60]!r} (expected {schema})")
     if doc.get("content_sha256") != content_hash(content):
         raise CheckFailure("content_sha256 does not match the content (the file was edited or corrupted)")
     return doc

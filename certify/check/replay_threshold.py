@@ -43,15 +43,12 @@ Every recorded datum passes through :mod:`certify.check.decode`; a violation rai
 :class:`certify.check.errors.CheckFailure`.
 """
 
-import json
 import math
 from fractions import Fraction
-from pathlib import Path
 
-from ..model.canonical import content_hash
 from . import decode
-from .envelope import MAX_FILE_BYTES, depth_ok
-from .errors import CheckFailure, expect
+from .envelope import read_document
+from .errors import expect
 
 __all__ = ["SCHEMA", "CONDITIONS", "COMPONENTS", "quartic_z", "hurwitz_cC", "along_sigma",
            "critical_polynomials", "roots_in", "real_root_count", "verify_threshold_content",
@@ -438,10 +435,9 @@ def _isolates(f, lo, hi):
 # --- the replay -------------------------------------------------------------------------------
 
 class ThresholdResult:
-    """Outcome of a threshold replay: ``ok``, the admissible sigma interval (exact), messages."""
+    """Outcome of a threshold replay that succeeded: the admissible sigma interval (exact), messages."""
 
     def __init__(self, lower, upper, paper, notes):
-        self.ok = True
         self.lower, self.upper, self.paper, self.notes = lower, upper, paper, notes
 
     def line(self):
@@ -713,20 +709,6 @@ def verify_threshold_content(content):
 
 
 def verify_threshold_file(path):
-    """Read a threshold certificate file (bounded size and nesting, hash) and replay it."""
-    path = Path(path)
-    try:
-        size = path.stat().st_size
-        expect(size <= MAX_FILE_BYTES, f"file of {size} bytes exceeds the limit of {MAX_FILE_BYTES} bytes")
-        doc = json.loads(path.read_bytes().decode("utf-8"))
-    except OSError as exc:
-        raise CheckFailure(f"cannot read ({exc.strerror or exc})") from None
-    except RecursionError:
-        raise CheckFailure("JSON nested too deep") from None
-    except (ValueError, UnicodeDecodeError) as exc:
-        raise CheckFailure(f"not a JSON file: {str(exc)[:120]}") from None
-    expect(isinstance(doc, dict) and depth_ok(doc) and isinstance(doc.get("certificate"), dict),
-           "not a threshold certificate (no 'certificate' object, or nested too deep)")
-    expect(doc.get("content_sha256") == content_hash(doc["certificate"]),
-           "content_sha256 does not match the content (the file was edited or corrupted)")
-    return verify_threshold_content(doc["certificate"])
+    """Read a threshold certificate file (:func:`certify.check.envelope.read_document`: bounded size and
+    nesting, schema, hash) and replay it."""
+    return verify_threshold_content(read_document(path, SCHEMA)["certificate"])
