@@ -684,3 +684,185 @@ def test_derived_block_value_str_and_jordan_copy_are_checked_by_name():
     def jordan(c):
         block(c, 4)["jordan"]["1/2"]["derived_from"] = 2
     assert _tampered(jordan) == "claim block_spectra: block 4: Jordan data is not a copy of block 1's"
+
+
+# ------------------------------------------------------------------ run 6: the claims' decision rules
+import itertools
+
+
+def _unit_row_replay(F, rows):
+    return SimpleNamespace(F=F, N=5, block=lambda nu: SimpleNamespace(rows=[[F(q) for q in row] for row in rows]))
+
+
+def _straddling_one():
+    """A disc factor whose only disc meets |x| = 1 on both sides: |root| < 1 undecided."""
+    return rs._Factor([F5.one, F5.one], 1, [(Fraction(1), Fraction(0), Fraction(1, 2))], True)
+
+
+def test_convergence_verdicts():
+    """convergence: False if 1 is not a simple eigenvalue of block 0, some other root has |x| >= 1, or a row of
+    S-hat_0 does not sum to 1; inconclusive if some |x| < 1 is undecided or a factor has no discs; else true
+    (kills _convergence 51: an undecided root with every factor enclosed must not give true)."""
+    one = (0, ("e", 0), "exact", _root(F5, 1), 1)
+    half = (1, ("e", 1), "exact", _root(F5, Fraction(1, 2)), 1)
+    disc = (2, ("f", 0, 0), "disc", (_straddling_one(), 0), 1)
+    big = (3, ("e", 2), "exact", _root(F5, 2), 1)
+    good = _unit_row_replay(F5, [[Fraction(1, 2), Fraction(1, 2)], [Fraction(1)]])
+    assert rs._convergence(good, [one, half], True) == (True, [[0, 1]], [])
+    assert rs._convergence(good, [one, half, disc], True)[0] == "inconclusive"
+    assert rs._convergence(good, [one, half], False)[0] == "inconclusive"
+    assert rs._convergence(good, [one, half, disc, big], True)[0] is False
+    assert rs._convergence(good, [half], True) == (False, [], [])
+    bad = _unit_row_replay(F5, [[Fraction(1)], [Fraction(1, 2)]])
+    assert rs._convergence(bad, [one, half], True) == (False, [[0, 1]], [1])
+
+
+def test_convergence_names_its_claim_in_the_sign_test(monkeypatch):
+    """|x| < 1 of an irrational exact root is decided under the name convergence (kills _convergence 12, 17,
+    18)."""
+    _named_sign(monkeypatch)
+    good = _unit_row_replay(F5, [[Fraction(1)]])
+    one = (0, ("e", 0), "exact", _root(F5, 1), 1)
+    with pytest.raises(CheckFailure, match="^claim convergence: sign$"):
+        rs._convergence(good, [one, (1, ("e", 1), "exact", _root(F5, IRR), 1)], True)
+
+
+def _c1_lam(value=None, exact=None, problems=(), undecided=()):
+    lam = rs._Lambda(5)
+    lam.value, lam.problems, lam.undecided = value, list(problems), list(undecided)
+    if exact is not None:
+        lam.info["exact"] = exact
+    return lam
+
+
+def _c1_blocks(nullity1=1, nullity4=1):
+    blocks = [SimpleNamespace(jordan={}) for _ in range(5)]
+    blocks[1].jordan["1/2"] = {"nullities": [nullity1]}
+    blocks[4].jordan["1/2"] = {"nullities": [nullity4]}
+    return blocks
+
+
+@pytest.mark.parametrize("problems,undecided,dominance,conv,structure", list(itertools.product(
+    ([], ["p"]), ([], ["u"]), ([], [True], [True, None], [True, False], [None, False]),
+    (True, False, "inconclusive"), (True, False))))
+def test_c1_spectrum_verdict_table(problems, undecided, dominance, conv, structure):
+    """c1_spectrum is false on any disproof (a problem of lambda, a root not below lambda, convergence
+    false), otherwise inconclusive on any step not proven (lambda undecided, a dominance undecided, a factor
+    without discs, convergence not true), otherwise true (kills _c1_claims 17, 18, 27-29)."""
+    lam = _c1_lam(Fraction(1, 2), True, problems, undecided)
+    _, c1, _ = rs._c1_claims(_c1_blocks(), [], lam, dominance, conv, structure)
+    disproved = bool(problems) or False in dominance or conv is False
+    unproven = bool(undecided) or None in dominance or not structure or conv is not True
+    assert c1 == (False if disproved else "inconclusive" if unproven else True)
+
+
+def test_c1_claims_values_off_one_half():
+    """lambda exact but not 1/2: not 'lambda = 1/2 exactly' (kills _c1_claims 36); a disc lambda: algebraic
+    multiplicity 2 and geometric 1 per block only when c1 is true, else 0 and {} (54, 56, 60, 66); the
+    nullities must all be 1 *and* lambda = 1/2 for geometric_multiplicity_half (85)."""
+    items = [(1, ("e", 0), "exact", _root(F5, Fraction(3, 5)), 1), (4, ("e", 0), "exact", _root(F5, Fraction(3, 5)), 1)]
+    out, c1, lam_exact = rs._c1_claims(_c1_blocks(), items, _c1_lam(Fraction(3, 5), True), [True], True, True)
+    assert (c1, lam_exact) == (True, False)
+    assert out["c1_spectrum"][1]["algebraic_multiplicity"] == 2
+    assert out["geometric_multiplicity_half"][0] is False
+    interval = (Fraction(1, 3), Fraction(2, 5))
+    out, c1, _ = rs._c1_claims(_c1_blocks(), [], _c1_lam(interval, False), [True], True, True)
+    assert c1 is True and out["c1_spectrum"][1]["algebraic_multiplicity"] == 2
+    assert out["c1_spectrum"][1]["geometric_multiplicity"] == {"1": 1, "4": 1}
+    out, c1, _ = rs._c1_claims(_c1_blocks(), [], _c1_lam(interval, False, undecided=["u"]), [True], True, True)
+    assert c1 == "inconclusive" and out["c1_spectrum"][1]["algebraic_multiplicity"] == 0
+    assert out["c1_spectrum"][1]["geometric_multiplicity"] == {}
+    out, c1, _ = rs._c1_claims(_c1_blocks(), [], _c1_lam(None, False, problems=["p"]), [], True, True)
+    assert c1 is False and out["c1_spectrum"][1]["algebraic_multiplicity"] == 0
+    out, _, lam_exact = rs._c1_claims(_c1_blocks(nullity1=2), [], _c1_lam(Fraction(1, 2), True), [True], True, True)
+    assert lam_exact is True and out["geometric_multiplicity_half"] == (False, {"nullity": {"1": 2, "4": 1}})
+    out, _, _ = rs._c1_claims(_c1_blocks(), [], _c1_lam(Fraction(1, 2), True), [True], True, True)
+    assert out["geometric_multiplicity_half"] == (True, {"nullity": {"1": 1, "4": 1}})
+
+
+def _curv_blocks(N):
+    return [SimpleNamespace(nu=nu, jordan={}, multiplicity=lambda mu: 0) for nu in range(N)]
+
+
+@pytest.mark.parametrize("N,c1,lam_exact,value,eta_mult,eta_nus,lt4", [
+    (N, c1, lam_exact, value, eta_mult, eta_nus, lt4)
+    for N in (3, 4, 5)
+    for c1 in (True, False, "inconclusive")
+    for lam_exact, value in ((True, Fraction(1, 2)), (False, None), (False, (Fraction(1, 3), Fraction(2, 5))))
+    for eta_mult in (2, 3, 4)
+    for eta_nus in ([0], [0, 2 % N, (N - 2) % N])
+    for lt4 in ([], [True], [True, None], [False])])
+def test_bounded_curvature_verdict_table(N, c1, lam_exact, value, eta_mult, eta_nus, lt4):
+    """bounded_curvature_spectrum is false if c1 is false, lambda is known and not exactly 1/2, eta = 1/4 is
+    missing from a required Fourier index (0 for N = 3; 0, 2, N-2 otherwise) or, for N >= 4, has
+    multiplicity below 3, or a root is not below 1/4; otherwise inconclusive if c1 is undecided, lambda is
+    unknown (and not exact), or a bound is undecided; otherwise true (kills _curvature_claims 15, 27-30,
+    34, 35, 38-41)."""
+    lam = _c1_lam(value, lam_exact)
+    out = rs._curvature_claims(_curv_blocks(N), N, c1, lam, lam_exact, eta_mult, eta_nus, lt4)
+    need = {0} if N == 3 else {0, 2 % N, (N - 2) % N}
+    hard = (c1 is False or (not lam_exact and value is not None) or not need <= set(eta_nus)
+            or (N >= 4 and eta_mult < 3) or False in lt4)
+    soft = c1 not in (True, False) or (not lam_exact and value is None) or None in lt4
+    assert out["bounded_curvature_spectrum"][0] == (False if hard else "inconclusive" if soft else True)
+
+
+@pytest.mark.parametrize("N,c1,lam_exact,value,eta_mult,lt4,expected", [
+    (4, True, True, Fraction(1, 2), 3, [True], True),               # the regular case
+    (4, True, True, Fraction(1, 2), 2, [True], False),              # N >= 4 needs eta three times
+    (3, True, True, Fraction(1, 2), 2, [True], True),               # N = 3 does not
+    (5, True, True, Fraction(1, 2), 4, [True], True),
+    (5, True, False, (Fraction(1, 3), Fraction(2, 5)), 4, [True], False),    # lambda known, not 1/2
+    (5, True, False, None, 4, [True], "inconclusive"),              # lambda unknown
+    (5, "inconclusive", True, Fraction(1, 2), 4, [True], "inconclusive"),
+    (5, False, True, Fraction(1, 2), 4, [True], False),
+    (5, True, True, Fraction(1, 2), 4, [None, True], "inconclusive"),
+    (5, True, True, Fraction(1, 2), 4, [None, False], False),
+])
+def test_bounded_curvature_verdict_cases(N, c1, lam_exact, value, eta_mult, lt4, expected):
+    """Literal cases of the rule of test_bounded_curvature_verdict_table (Table 3's bounded-curvature
+    column: lambda = 1/2, eta = 1/4 at nu = 0, 2, N-2, every other root below 1/4)."""
+    eta_nus = [0] if N == 3 else sorted({0, 2 % N, (N - 2) % N})
+    out = rs._curvature_claims(_curv_blocks(N), N, c1, _c1_lam(value, lam_exact), lam_exact, eta_mult, eta_nus, lt4)
+    assert out["bounded_curvature_spectrum"][0] == expected
+
+
+def test_condition4_per_nu_verdicts(monkeypatch):
+    """Condition 4 per nu from C_nu (monkeypatched Fourier sums, N = 4: 1 + cos(2 pi nu/4) = 2, 1, 0, 1):
+    sigma = (25/64 - C) / (1 + cos) compared with 29/2^10 exactly: sigma = 29/2^10 holds (kills _condition4
+    65, 66), sigma between 29/2^10 and 30/2^10 holds (54), between 29/2^11 and 29/2^10 fails (57); at
+    1 + cos = 0 it holds iff C = 25/64, else it is undefined; a non-real C fails; the verdict strings in
+    full (19-21)."""
+    F = field(4)
+    q = lambda x: F(Fraction(x))                                                  # noqa: E731
+    r = SimpleNamespace(F=F, N=4, weights=None)
+    cases = [
+        ([q(Fraction(25, 64)) - 2 * q(Fraction(29, 1024)), q(Fraction(25, 64)) - q(Fraction(59, 2048)), q(0),
+          q(Fraction(25, 64)) - q(Fraction(29, 1536))], {0: "holds", 1: "holds", 2: "undefined", 3: "fails"}),
+        ([q(1), q(Fraction(25, 64)), q(Fraction(25, 64)), q(Fraction(25, 64)) - q(Fraction(1, 10))], {0: "fails", 1: "fails", 2: "holds", 3: "holds"}),
+        ([q(Fraction(1, 4)) + F.zeta(1), q(0), q(Fraction(25, 64)), q(0)], {0: "fails", 1: "holds", 2: "holds", 3: "holds"}),
+    ]
+    for Cs, expected in cases:
+        monkeypatch.setattr(rs, "fourier_sums", lambda w, family, Cs=Cs: Cs)
+        assert rs._condition4(r) == expected
+
+
+def test_condition4_sign_names_its_claim(monkeypatch):
+    """The sign of sigma - 29/2^10 is decided under condition4_vs_spectrum (kills _condition4 38, 58, 59)."""
+    _named_sign(monkeypatch)
+    F = field(5)
+    monkeypatch.setattr(rs, "fourier_sums", lambda w, family: [F(0)] * 5)
+    with pytest.raises(CheckFailure, match="^claim condition4_vs_spectrum: sign$"):
+        rs._condition4(SimpleNamespace(F=F, N=5, weights=None))
+
+
+def test_condition4_claim_of_a_block_without_a_K3_piece(monkeypatch):
+    """A block none of whose pieces holds index 2 (no K3) has K3_eta_multiplicity 0, not an error
+    (kills _condition4_claim 6: next() without its default)."""
+    F = field(3)
+    monkeypatch.setattr(rs, "_condition4", lambda r: {0: "holds", 1: "holds", 2: "holds"})
+    quarter = SimpleNamespace(q=Fraction(1, 4), by_piece={0: 1})
+    blocks = [SimpleNamespace(nu=nu, pieces=[[0, 1]], roots=[quarter]) for nu in range(3)]
+    result, values = rs._condition4_claim(SimpleNamespace(F=F, N=3), blocks, {})
+    assert result is True and values["condition"] == "4.b"
+    assert values["per_nu"]["0"] == {"condition": "holds", "spectral_bound": True, "K3_eta_multiplicity": 0}
