@@ -866,3 +866,194 @@ def test_condition4_claim_of_a_block_without_a_K3_piece(monkeypatch):
     result, values = rs._condition4_claim(SimpleNamespace(F=F, N=3), blocks, {})
     assert result is True and values["condition"] == "4.b"
     assert values["per_nu"]["0"] == {"condition": "holds", "spectral_bound": True, "K3_eta_multiplicity": 0}
+
+
+# ------------------------------------------------------------------ run 6: steps 1-3 and 7 by whole message
+
+
+def _b1_root(c, value):
+    from test_replay_spectrum import block
+    return next(x for x in block(c, 1)["exact_roots"] if x["value"] == value)
+
+
+def _b1(c):
+    from test_replay_spectrum import block
+    return block(c, 1)
+
+
+def _set(obj, key, value):
+    obj[key] = value
+
+
+STEP_FORGERIES = [
+    # step 3: exact roots (_replay_exact_roots 24, 25, 30, 32, 33, 51, 58, 70-79)
+    (lambda c: _set(_b1_root(c, "1/2"), "value_str", "0.5"),
+     "block_spectra: block 1: exact root 0.5: value_str differs from the value"),
+    (lambda c: _b1(c)["exact_roots"].insert(1, dict(_b1_root(c, "1/2"))),
+     "block_spectra: block 1: exact root 1/2 is listed twice"),
+    (lambda c: (_set(_b1_root(c, "1/2"), "by_piece", {"1": 1, "3": 1}), _set(_b1_root(c, "1/2"), "multiplicity", 2)),
+     "block_spectra: block 1: exact root 1/2: recorded multiplicity 1 in piece 3 ({(3,0)}), replay gives 0"),
+    (lambda c: _set(_b1_root(c, "1/8"), "by_piece", {}),
+     "block_spectra: block 1: exact root 1/8: recorded multiplicity 0 in piece 1 (K1), replay gives 1"),
+    # step 1: pieces (_check_pieces 1-3, 9, 13, 18, 19; _replay_source 8)
+    (lambda c: _set(_b1(c), "centre_row_zero", False), "block_spectra: block 1: centre_row_zero is wrong"),
+    (lambda c: _b1(c)["pieces"].__setitem__(slice(1, 3), _b1(c)["pieces"][2:0:-1]),
+     "block_spectra: block 1: entry (2, 1) is nonzero but piece 2 is listed after piece 1: the pieces are not in "
+     "dependency order"),
+    # step 2: labels (_check_charpolys 4, 5, 11-14)
+    (lambda c: _set(_b1(c)["pieces"][1], "label", "K2"),
+     "block_spectra: block 1: piece 1: recorded label differs from the block's"),
+    # step 5: the product (_replay_source 60)
+    (lambda c: _set(_b1(c), "multiplicity_total", 44), "block_spectra: block 1: multiplicities sum to 43 (recorded 44), not 43"),
+    # step 7: Jordan data of 1/2 (_replay_jordan 16-18, 30, 31)
+    (lambda c: _set(_b1(c)["jordan"]["1/2"], "nullities", [2]),
+     "geometric_multiplicity_half: block 1: recorded Jordan data of 1/2 {'subspace': [1, 3], 'nullities': [2], "
+     "'jordan_blocks': [1], 'multiplicity': ... does not replay: {'subspace': [1, 3], 'nullities': [1], "
+     "'jordan_blocks': [1], 'multiplicity': 1, 'pieces': ['K1']}"),
+]
+
+
+@pytest.mark.parametrize("edit,message", STEP_FORGERIES)
+def test_step_forgeries_by_whole_message(edit, message):
+    """One forged datum of block 1 (Novara-Romani, N = 5) per step, refused by its whole message: the claim,
+    the block, the datum and both the recorded and the replayed value."""
+    from test_replay_spectrum import _tampered
+    assert _tampered(edit) == "claim " + message
+
+
+def test_a_zero_entry_in_by_piece_is_harmless():
+    """by_piece {"1": 1, "3": 0}: piece 3 ({(3,0)}, a linear piece with another root) holds 1/2 zero times,
+    as recorded (kills _replay_exact_roots 55, 57: a missing replayed count read as None)."""
+    from test_replay_spectrum import block, genuine, replay
+    content, w = genuine("novara-romani", 5)
+    for nu in (1, 4):
+        next(x for x in block(content, nu)["exact_roots"] if x["value"] == "1/2")["by_piece"] = {"1": 1, "3": 0}
+    assert replay(content, w)["c1_spectrum"] is True
+
+
+# ------------------------------------------------------------------ run 6: _pick_lambda
+
+
+def test_pick_lambda_never_takes_the_eigenvalue_one_and_takes_the_largest_other():
+    """Block 1 holding the eigenvalue 1 (a divergent scheme): 1 is not a candidate; among 1/2 (key e0) and
+    1/4 (key e1) the largest modulus is taken, not the largest key (kills _pick_lambda 8, 10, 14, 62, 64)."""
+    one, half, quarter = _root(F5, 1), _root(F5, Fraction(1, 2)), _root(F5, Fraction(1, 4))
+    blocks = [None] + [SimpleNamespace(derived_from=None, roots=[one, half, quarter], nu=k) for k in (1, 2, 3, 4)]
+    items = [(1, ("e", 2), "exact", one, 1), (1, ("e", 0), "exact", half, 1), (1, ("e", 1), "exact", quarter, 1)]
+    lam = rs._pick_lambda(blocks, items, {"exact": None, "centre": None, "value": None}, 5)
+    assert lam.key == ("e", 0) and lam.value == Fraction(1, 2) and lam.problems == []
+
+
+def test_pick_lambda_problems_by_name():
+    """No eigenvalue of block 1 other than 1: the problem 'no candidate' (kills _pick_lambda 17-19); a
+    candidate of multiplicity 2: the problem 'multiplicity' (94, 96, 97); a named value that is not an
+    eigenvalue of block 1: refused under c1_spectrum by its whole message (73, 74, 80, 81, 84, 85)."""
+    one, half = _root(F5, 1), _root(F5, Fraction(1, 2), mult=2)
+    blocks = [None] + [SimpleNamespace(derived_from=None, roots=[half], nu=k) for k in (1, 2, 3, 4)]
+    lam = rs._pick_lambda(blocks, [(1, ("e", 0), "exact", one, 1)], {"exact": None, "centre": None, "value": None}, 5)
+    assert lam.problems == ["no candidate"]
+    lam = rs._pick_lambda(blocks, [(1, ("e", 0), "exact", half, 2)], {"exact": True, "centre": None, "value": "1/2"}, 5)
+    assert lam.problems[0] == "multiplicity" and lam.info["multiplicity_block_1"] == 2
+    with pytest.raises(CheckFailure) as info:
+        rs._pick_lambda(blocks, [(1, ("e", 0), "exact", half, 2)], {"exact": True, "centre": None, "value": "1/3"}, 5)
+    assert str(info.value) == "claim c1_spectrum: the recorded subdominant eigenvalue '1/3' is not one eigenvalue of block 1"
+
+
+# ------------------------------------------------------------------ run 6: _jordan on made-up Jordan chains
+
+
+def _jordan_case(sizes, mu, mult=None):
+    """A block with one piece holding the direct sum of Jordan blocks J_s(mu), s in sizes (upper shift)."""
+    F = field(5)
+    n = sum(sizes)
+    rows = [[F.zero] * n for _ in range(n)]
+    start = 0
+    for s in sizes:
+        for i in range(start, start + s):
+            rows[i][i] = F(mu)
+            if i + 1 < start + s:
+                rows[i][i + 1] = F.one
+        start += s
+    root = rs._Root(F(mu), mult or n, {0: mult or n})
+    blk = rs._Block(1, [list(range(n))], [set()], [root], [])
+    return rows, blk, F
+
+
+@pytest.mark.parametrize("sizes,nullities", [([4], [1, 2, 3, 4]), ([3, 2], [2, 4, 5]), ([3], [1, 2, 3]),
+                                             ([1, 1], [2]), ([2, 1], [2, 3])])
+def test_jordan_nullities_and_block_sizes_of_chains(sizes, nullities):
+    """The nullities of (A - mu I)^k rise to the multiplicity and the Jordan block sizes are read off them:
+    J_4 needs four powers (kills _jordan 36, 37, 38: stopping early or at once), J_3 + J_2 has sizes [3, 2]
+    (90: a wrong difference), a nilpotent power has all-zero rows (47: a sum with no start is an int),
+    chains of length >= 2 (39, 40: an index past the list)."""
+    mu = Fraction(1, 4)
+    rows, blk, F = _jordan_case(sizes, mu)
+    out = rs._jordan(rows, blk, mu, F)
+    assert out["nullities"] == nullities and out["jordan_blocks"] == sorted(sizes, reverse=True)
+    assert out["multiplicity"] == sum(sizes) and out["subspace"] == list(range(sum(sizes)))
+
+
+@pytest.mark.parametrize("mu,claim", [(Fraction(1, 4), "jordan_eta"), (Fraction(1, 2), "geometric_multiplicity_half")])
+def test_jordan_short_of_the_multiplicity_names_the_claim(mu, claim):
+    """A multiplicity the nullities never reach (here 3 for J_2): refused under jordan_eta for 1/4 and
+    geometric_multiplicity_half for 1/2, by its whole message (kills _jordan 54, 55, 62-68)."""
+    rows, blk, F = _jordan_case([2], mu, mult=3)
+    with pytest.raises(CheckFailure) as info:
+        rs._jordan(rows, blk, mu, F)
+    assert str(info.value) == f"claim {claim}: block 1: the nullities of S-hat - {mu} I stop at 2, not at the multiplicity 3"
+
+
+# ------------------------------------------------------------------ run 6: derivations, Jordan keys, Condition 4 claim
+
+
+@pytest.mark.parametrize("nu,derived_from", [(4, 2), (4, None), (1, 4)])
+def test_derivation_records_by_whole_message(nu, derived_from):
+    """A derived block must name block N - nu, and a recomputed one must name none (kills
+    _check_derivations 1, 14, 15, 19, 20, 28, 29)."""
+    from test_replay_spectrum import _tampered, block
+    assert _tampered(lambda c: _set(block(c, nu), "derived_from", derived_from)) == (
+        f"claim block_spectra: block {nu}: must be derived from the recomputed block N - nu")
+
+
+def test_unexpected_jordan_data_names_jordan_eta():
+    """Jordan data of an eigenvalue other than 1/4 and 1/2 (kills _replay_jordan 34, 42, 43)."""
+    from test_replay_spectrum import _tampered
+    assert _tampered(lambda c: _set(_b1(c)["jordan"], "1/8", dict(_b1(c)["jordan"]["1/2"]))) == (
+        "claim jordan_eta: block 1: unexpected Jordan data")
+
+
+@pytest.mark.parametrize("bounds,expected", [
+    ({0: True, 1: True, 2: True}, True), ({0: True, 1: False, 2: True}, False),
+    ({0: True, 1: "inconclusive", 2: True}, "inconclusive"), ({0: False, 1: "inconclusive", 2: True}, False)])
+def test_condition4_claim_verdicts(monkeypatch, bounds, expected):
+    """condition4_vs_spectrum: false if Condition 4 holds at some nu where the spectral bound fails, else
+    inconclusive if such a bound is undecided, else true; nus where the condition fails do not count (kills
+    _condition4_claim 40, 42)."""
+    monkeypatch.setattr(rs, "_condition4", lambda r: {0: "holds", 1: "holds", 2: "holds", 3: "fails"})
+    blocks = [SimpleNamespace(nu=nu, pieces=[[2]], roots=[]) for nu in range(4)]
+    result, values = rs._condition4_claim(SimpleNamespace(F=field(4), N=4), blocks, {**bounds, 3: False})
+    assert result == expected and values["condition"] == "4.a" and values["condition_result"] is False
+
+
+def test_exact_str_and_short():
+    """_exact_str: a rational as a Fraction string, else the field's own string (kills _exact_str 4); _short:
+    at most 80 characters, longer ones cut to 77 and '...' (kills _short 5, 6)."""
+    assert rs._exact_str(F5(Fraction(-3, 4))) == "-3/4"
+    assert rs._exact_str(F5.zeta(1)) == str(F5.zeta(1)) == "z5"
+    assert rs._short("x" * 80) == "x" * 80
+    assert rs._short("x" * 81) == "x" * 77 + "..."
+    assert rs._short(["a"]) == "['a']"
+
+
+def test_charpoly_of_pieces_beyond_the_raw_powers():
+    """Pieces of 10 and 13 indices (h = 5, 7 > RAW_POWERS = 4: the powers are reduced mod Phi_M) against an
+    independent Faddeev-LeVerrier (kills _charpoly 57-61)."""
+    from helpers import charpoly
+    from certify.model.blocks import fourier_block
+    from certify.model.scheme import load_scheme
+    w = load_scheme("li-ma-bao").weights(12)
+    rows = fourier_block(w, 5).rows
+    assert rs.RAW_POWERS == 4
+    for idx in (list(range(1, 11)), list(range(0, 13))):
+        A = [[rows[i][j] for j in idx] for i in idx]
+        assert rs._charpoly(A, w.field) == charpoly(A, w.field)

@@ -586,7 +586,7 @@ def _deflate(p, v):
 
 
 
-def _check_pieces(rec, rows, where, support):
+def _check_pieces(rec, where, support):
     """Step 1: the pieces (a partition of 0..42, :func:`_partition`) are in dependency order
     (``support[i]``: the columns of the exactly nonzero entries of row i); returns (pieces, deps)."""
     name = "block_spectra"
@@ -695,7 +695,7 @@ def _replay_source(r, rec, mod):
     nu, F = rec.nu, r.F
     where, block = f"block {nu}", r.block(nu)
     rows = block.rows
-    pieces, deps = _check_pieces(rec, rows, where, block.support)
+    pieces, deps = _check_pieces(rec, where, block.support)
     polys = _check_charpolys(rec, rows, pieces, F, where)
     roots, rest = _replay_exact_roots(rec, polys, pieces, F, where)
     factors = []
