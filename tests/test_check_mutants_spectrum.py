@@ -1057,3 +1057,51 @@ def test_charpoly_of_pieces_beyond_the_raw_powers():
     for idx in (list(range(1, 11)), list(range(0, 13))):
         A = [[rows[i][j] for j in idx] for i in idx]
         assert rs._charpoly(A, w.field) == charpoly(A, w.field)
+
+
+# ------------------------------------------------------------------ run 6: _read_lambda
+
+
+def _c1_claim(**fields):
+    return [{"name": "other"}, {"name": "c1_spectrum", **fields}]
+
+
+NO_LAMBDA = {"exact": None, "value": None, "centre": None, "display": {}}
+
+
+@pytest.mark.parametrize("claims,expected", [
+    ([], NO_LAMBDA), ([{"name": "other"}], NO_LAMBDA), (_c1_claim(), NO_LAMBDA), (_c1_claim(values={}), NO_LAMBDA),
+    (_c1_claim(values={"lambda": {}}), NO_LAMBDA),
+    (_c1_claim(values={"lambda": {"exact": True, "value": "1/2"}}),
+     {"exact": True, "value": "1/2", "centre": None, "display": {"value": "1/2"}}),
+    (_c1_claim(values={"lambda": {"value": "x" * 1000}}),
+     {"exact": None, "value": "x" * 1000, "centre": None, "display": {"value": "x" * 1000}}),
+    (_c1_claim(values={"lambda": {"disc": {"centre": ["1/2", "-1/3"], "radius": "0"}, "value": "~0.5"}}),
+     {"exact": None, "value": "~0.5", "centre": (Fraction(1, 2), Fraction(-1, 3)),
+      "display": {"disc": {"centre": ["1/2", "-1/3"], "radius": "0"}, "value": "~0.5"}}),
+])
+def test_read_lambda_accepts(claims, expected):
+    """What a certificate may record of its candidate: nothing (no c1_spectrum claim, no values, no lambda),
+    an exact value, a value of 1000 characters, a disc of radius 0 (kills _read_lambda 3, 5, 22, 24, 30, 32,
+    42, 55, 65, 69, 70, 105, 106, 118)."""
+    assert rs._read_lambda(claims) == expected
+
+
+@pytest.mark.parametrize("values,message", [
+    ([], "values: expected an object, found list"),
+    ({"lambda": 3}, "values.lambda: expected an object, found int"),
+    ({"lambda": {"value": 5}}, "values.lambda.value: expected a string, found int"),
+    ({"lambda": {"value": "x" * 1001}}, "values.lambda.value: a string of 1001 characters exceeds the limit 1000"),
+    ({"lambda": {"disc": 7}}, "values.lambda.disc: expected an object, found int"),
+    ({"lambda": {"disc": {"centre": ["1/2", "0"]}}}, "values.lambda.disc: missing 'radius'"),
+    ({"lambda": {"disc": {"centre": ["1/2", "0", "1"], "radius": "0"}}}, "values.lambda.disc.centre: 3 entries, 2 required"),
+    ({"lambda": {"disc": {"centre": ["1/2", "0"], "radius": "-1/2"}}}, "values.lambda.disc.radius: negative radius"),
+    ({"lambda": {"disc": {"centre": ["1/2", "0"], "radius": "x"}}},
+     "values.lambda.disc.radius: 'x' is not a rational 'p' or 'p/q'"),
+])
+def test_read_lambda_refuses_by_whole_message(values, message):
+    """Each malformed datum of the lambda record, named in full (kills _read_lambda 18, 26, 35, 36, 61, 68, 83,
+    86, 87, 96, 97, 100, 113, 120-125)."""
+    with pytest.raises(CheckFailure) as info:
+        rs._read_lambda(_c1_claim(values=values))
+    assert str(info.value) == "claim c1_spectrum: " + message
