@@ -74,3 +74,62 @@ def test_threshold_file_is_read_by_the_envelope_reader(tmp_path):
     doc["content_sha256"] = content_hash(doc["certificate"])
     bad.write_text(json.dumps(doc))
     assert _file_failure(bad) == "claim sigma_upper: 19/49 is not the exact root of point 10"
+
+
+# ------------------------------------------------------------------ the region (_check_region, _sign_pattern)
+
+
+def _edited(edit):
+    content = _content()
+    edit(content)
+    return content
+
+
+@pytest.mark.parametrize("edit,message", [
+    (lambda c: c.__setitem__("region", []), "region: expected an object, found list"),
+    (lambda c: c["region"].pop("signs"), "region: missing 'signs'"),
+    (lambda c: c["region"].__setitem__("ends", []), "region ends: expected an object, found list"),
+    (lambda c: c["region"]["ends"].pop("L1"), "region ends: missing 'L1'"),
+    (lambda c: c["region"]["ends"].__setitem__("U4", [1]), "region end U4 coefficient 0: expected a rational 'p/q', found int"),
+    (lambda c: c["region"].__setitem__("switch", []), "region switch: expected an object, found list"),
+    (lambda c: c["region"]["switch"].pop("interval"), "region switch: missing 'interval'"),
+    (lambda c: c["region"]["switch"].__setitem__("poly", "x"), "region switch poly: expected a list, found str"),
+])
+def test_region_records_refused_by_whole_message(edit, message):
+    """Malformed region data, each named in full (kills _check_region 3, 6, 7, 11, 12, 21, 24, 25, 28, 29, 42, 48,
+    51, 52, 55, 56, 63)."""
+    assert _failure(_edited(edit)) == message
+
+
+def _p(*coeffs):
+    return tuple(F(x) for x in coeffs)
+
+
+@pytest.mark.parametrize("g,m,lo,hi,expected", [
+    ((), _p(0, 1), F(0), F(0), None),                                    # the zero polynomial
+    (_p(1), _p(0, 1), F(0), F(0), (1, 1)),                               # a constant
+    (_p(-2, 0, 1), _p(0, 1), F(0), F(0), (-1, -1)),                      # c^2 - 2: roots outside [-1, 1]
+    (_p(F(-1, 4), 0, 1), _p(F(-1, 2), 1), F(1, 4), F(3, 4), None),       # two roots inside, same signs at the ends
+    (_p(F(1, 4), -1, 1), _p(F(-1, 2), 1), F(1, 4), F(3, 4), None),       # a double root inside
+    (_p(F(-1, 2), 1), _p(F(-1, 2), 1), F(1, 4), F(3, 4), (-1, 1)),       # one root, at c_x
+    (_p(F(-1, 2), 1), _p(F(-1, 2), 1), F(1, 2), F(3, 4), (-1, 1)),       # ... at the lower end of its interval
+    (_p(F(-1, 2), 1), _p(F(-1, 3), 1), F(3, 10), F(2, 5), None),         # one root, not c_x
+    (_p(-1, 1), _p(-1, 1), F(1, 2), F(1), None),                         # c - 1: zero at c = 1
+    (_p(F(-1, 2), F(1, 2), 1), _p(F(-1, 2), F(1, 2), 1), F(1, 4), F(3, 4), None),   # (c + 1)(c - 1/2): zero at -1
+])
+def test_sign_pattern_cases(g, m, lo, hi, expected):
+    """(sign on [-1, c_x), sign on (c_x, 1]) only for g nonzero at +-1 with no root in [-1, 1] (same signs) or
+    exactly one, simple, at the root c_x of m in [lo, hi] (opposite signs); else None (kills _sign_pattern 1, 2,
+    9, 10, 12, 18, 20, 29, 36, 46, 48, 49, 53-55, 65, 77)."""
+    assert R._sign_pattern(g, m, lo, hi) == expected
+
+
+def test_linear_root_needs_one_linear_term_with_a_constant_coefficient():
+    """C(c) = -P_0(c) / P_1 for P = P_0(c) + P_1 C, P_1 a constant; C^2 + C and c C + 1 are refused by their
+    whole message (kills _linear_root 9, 12)."""
+    P = {(0, 0): F(1, 2), (2, 0): F(3), (0, 1): F(2)}                   # 1/2 + 3 c^2 + 2 C
+    assert R._linear_root(P, "end") == _p(F(-1, 4), 0, F(-3, 2))
+    for bad in ({(0, 1): F(1), (0, 2): F(1)}, {(1, 1): F(1), (0, 0): F(1)}):
+        with pytest.raises(CheckFailure) as info:
+            R._linear_root(bad, "region end X")
+        assert str(info.value) == "region end X: not linear in C with a constant coefficient"

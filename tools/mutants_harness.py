@@ -4,7 +4,9 @@ usage: MUTMUT_PYTHON tools/mutants_harness.py CLONE NAMES_FILE TEST_FILE...
 
 CLONE is a private clone in which `mutmut run` was done (its `mutants/` folder holds the trampolined
 copy); NAMES_FILE lists one mutant name per line (text after ':' ignored); the test files are copied by
-the caller into CLONE/mutants/tests first.  Prints "killed", "SURVIVED" or "rc=N" per mutant.
+the caller into CLONE/mutants/tests first (further pytest arguments, e.g. ``-k EXPR``, may follow them).
+Prints "killed", "SURVIVED" or "rc=N" per mutant.  The tests are first run once without a mutant: if they
+do not pass on the clone's own code, every mutant would be reported killed, so the harness stops there.
 
 Run it with the Python of the virtual environment that has mutmut (the trampolines import it): with
 another interpreter every test errors and every mutant is reported killed.  A mutant that loops forever
@@ -24,9 +26,18 @@ root = os.path.join(clone, 'mutants')
 os.chdir(root)
 sys.path.insert(0, root)
 sys.path.insert(0, os.path.join(root, 'tests'))
-for n in names:
-    os.environ['MUTANT_UNDER_TEST'] = n
+
+def _run(name):
+    os.environ['MUTANT_UNDER_TEST'] = name
     buf = io.StringIO()
     with contextlib.redirect_stdout(buf), contextlib.redirect_stderr(buf):
         rc = pytest.main(['-q', '-x', '-p', 'no:cacheprovider', '-p', 'no:randomly', *tests])
+    return rc, buf.getvalue()
+
+
+rc, out = _run('none')             # not a mutant name: every trampoline runs the original function
+if rc != 0:
+    sys.exit(f"the tests do not pass without a mutant (rc={int(rc)}); fix them first:\n{out[-2000:]}")
+for n in names:
+    rc, _ = _run(n)
     print(('killed  ' if rc == 1 else 'SURVIVED' if rc == 0 else f'rc={int(rc)}   ') + ' ' + n, flush=True)
