@@ -1105,3 +1105,44 @@ def test_read_lambda_refuses_by_whole_message(values, message):
     with pytest.raises(CheckFailure) as info:
         rs._read_lambda(_c1_claim(values=values))
     assert str(info.value) == "claim c1_spectrum: " + message
+
+
+# ------------------------------------------------------------------ run 6: _read_factor
+
+
+def _factor_record(edit, derived=False):
+    from test_replay_spectrum import block, genuine
+    import copy
+    content, w = genuine("novara-romani", 5)
+    fd = copy.deepcopy(block(content, 1)["factors"][0])
+    edit(fd)
+    return lambda: rs._read_factor(fd, "F", rs._Decoder(w.field), 36, derived)
+
+
+@pytest.mark.parametrize("edit", [
+    lambda fd: None,
+    lambda fd: _set(fd, "coeffs", fd["coeffs"][:1] * 44),        # degree 43: 44 coefficients (kills 42)
+    lambda fd: _set(fd, "sources", [35]),                          # the last of 36 pieces (60)
+    lambda fd: _set(fd, "sources", [0] * 43),
+])
+def test_read_factor_accepts(edit):
+    """A recorded factor within every bound is read (the reader checks shapes and bounds only)."""
+    assert _factor_record(edit)().degree == 4
+
+
+@pytest.mark.parametrize("edit,message", [
+    (lambda fd: fd.pop("coeffs"), "F: missing 'coeffs'"),                                           # 8
+    (lambda fd: _set(fd, "coeffs", fd["coeffs"][:1] * 45), "F coeffs: 45 entries exceed the limit 44"),  # 35, 39, 43
+    (lambda fd: _set(fd, "sources", [36]), "F source: 36 is outside 0..35"),                      # 59
+    (lambda fd: _set(fd, "sources", [0] * 44), "F source: 44 entries exceed the limit 43"),       # 55
+    (lambda fd: _set(fd, "discs", fd["discs"][:1] * 44), "F discs: 44 entries exceed the limit 43"),   # 70, 74
+    (lambda fd: _set(fd, "discs_disjoint", False), "F: discs recorded although marked not disjoint"),  # 85-90
+    (lambda fd: _set(fd, "real_coefficients", 1), "F real_coefficients: expected true or false, found int"),  # 130
+])
+def test_read_factor_refuses_by_whole_message(edit, message):
+    """A recomputed block's factor records its coefficients (a derived one need not); every count is bounded
+    (kills _read_factor 8, 35, 39, 43, 55, 59, 70, 74, 85-90, 130)."""
+    with pytest.raises(CheckFailure) as info:
+        _factor_record(edit)()
+    assert str(info.value) == message
+    assert _factor_record(lambda fd: fd.pop("coeffs"), derived=True)().coeffs is None

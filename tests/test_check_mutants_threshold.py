@@ -133,3 +133,40 @@ def test_linear_root_needs_one_linear_term_with_a_constant_coefficient():
         with pytest.raises(CheckFailure) as info:
             R._linear_root(bad, "region end X")
         assert str(info.value) == "region end X: not linear in C with a constant coefficient"
+
+
+def _switch(poly, interval):
+    return lambda c: c["region"].__setitem__("switch", {"poly": poly, "interval": interval})
+
+
+NOT_ISOLATED = "region: the switch interval does not isolate one root of its polynomial inside (-1, 1)"
+
+
+@pytest.mark.parametrize("edit,message", [
+    (lambda c: c["region"]["switch"].__setitem__("poly", [0.5]),
+     "region switch poly coefficient 0: expected a rational 'p/q', found float"),
+    (lambda c: c["region"]["switch"].__setitem__("interval", ["0"]), "region switch interval: 1 entries, 2 required"),
+    # a linear switch polynomial passes this test and fails on the signs (kills _check_region 86, 87)
+    (_switch(["-17867/65536", "1"], ["17867/65536", "17867/65536"]),
+     "region signs[0]: D3 at C = L0(c) does not have the signs (-1, 1)"),
+    # c_x must lie strictly inside (-1, 1) (kills 90-92, 94)
+    (_switch(["3/2", "1"], ["-3/2", "-3/2"]), NOT_ISOLATED),
+    (_switch(["1", "1"], ["-1", "-1"]), NOT_ISOLATED),
+    (_switch(["-1", "1"], ["1", "1"]), NOT_ISOLATED),
+    (_switch(["-3/2", "1"], ["3/2", "3/2"]), NOT_ISOLATED),
+    (lambda c: c["region"].__setitem__("signs", 3), "region signs: expected a list, found int"),
+    (lambda c: c["region"]["signs"].pop(), "region signs: 14 entries, 15 required"),
+    (lambda c: c["region"]["signs"].__setitem__(0, []), "region signs[0]: expected an object, found list"),
+    (lambda c: c["region"]["signs"][0].pop("left"), "region signs[0]: missing 'left'"),
+    # Condition at c = -1 (kills _check_c_minus_one 3, 6, 7, 11, 12, 26, 31-33, 41-43, 64, 68, 73, 74)
+    (lambda c: c.__setitem__("c_minus_one", []), "c_minus_one: expected an object, found list"),
+    (lambda c: c["c_minus_one"].pop("C"), "c_minus_one: missing 'C'"),
+    (lambda c: c["c_minus_one"].__setitem__("C", "1/4"), "c_minus_one: C must be 25/64"),
+    (lambda c: c["c_minus_one"].__setitem__("C", 0.39), "c_minus_one C: expected a rational 'p/q', found float"),
+    (lambda c: c["c_minus_one"].__setitem__("q", [0.5]), "c_minus_one q coefficient 0: expected a rational 'p/q', found float"),
+    (lambda c: c["c_minus_one"].__setitem__("q", ["1"]), "c_minus_one: the recorded quartic is wrong"),
+])
+def test_switch_signs_and_c_minus_one_refused_by_whole_message(edit, message):
+    """The region's switch point and sign records, and the record at c = -1, each malformed datum named in
+    full (kills _check_region 68, 69, 72, 77, 78, 101, 105, 112, 113, 117, 120 and the mutants listed by case)."""
+    assert _failure(_edited(edit)) == message
