@@ -170,3 +170,24 @@ def test_switch_signs_and_c_minus_one_refused_by_whole_message(edit, message):
     """The region's switch point and sign records, and the record at c = -1, each malformed datum named in
     full (kills _check_region 68, 69, 72, 77, 78, 101, 105, 112, 113, 117, 120 and the mutants listed by case)."""
     assert _failure(_edited(edit)) == message
+
+
+def _sign_entry(i, key, value):
+    return lambda c: c["region"]["signs"][i].__setitem__(key, value)
+
+
+@pytest.mark.parametrize("edit,message", [
+    # a repeated entry would leave a required sign check out (kills _check_region 153, 156)
+    (lambda c: c["region"]["signs"].__setitem__(1, copy.deepcopy(c["region"]["signs"][0])),
+     "region signs[1]: ('L0', 'D3') is not required or repeated"),
+    (_sign_entry(0, "condition", "a0"), "region signs[0]: ('L0', 'a0') is not required or repeated"),       # 150
+    (_sign_entry(0, "end", "X9"), "region signs[0] end: 'X9' is not one of ['L0', 'L1', 'U4']"),         # 134, 135, 138
+    (_sign_entry(0, "condition", "a9"),
+     "region signs[0] condition: 'a9' is not one of ['D3', 'a0', 'a1', 'a2', 'a3', 'a4']"),            # 142, 143, 146
+    (_sign_entry(0, "poly", ["1"]), "region signs[0]: ('L0', 'D3') polynomial is wrong"),                # 165
+    (_sign_entry(0, "poly", [0.5]), "region signs[0] poly coefficient 0: expected a rational 'p/q', found float"),  # 169
+])
+def test_region_sign_entries_refused_by_whole_message(edit, message):
+    """Each of the fifteen sign records is required once, for a known end and condition, with the recomputed
+    polynomial."""
+    assert _failure(_edited(edit)) == message
