@@ -1146,3 +1146,83 @@ def test_read_factor_refuses_by_whole_message(edit, message):
         _factor_record(edit)()
     assert str(info.value) == message
     assert _factor_record(lambda fd: fd.pop("coeffs"), derived=True)().coeffs is None
+
+
+# ------------------------------------------------------------------ run 6: reading the spectrum data
+
+
+READING_FORGERIES = [
+    # _read_header (kills 2, 5, 6, 41, 42, 51-55, 58)
+    (lambda c: c.__setitem__("spectrum", []), "spectrum: expected an object, found list"),
+    (lambda c: c["spectrum"].pop("eta_multiplicity"), "spectrum: missing 'eta_multiplicity'"),
+    (lambda c: c["spectrum"].__setitem__("N", 6), "the spectrum header (N, field, sizes) is wrong"),
+    (lambda c: c["spectrum"]["blocks"].append(dict(c["spectrum"]["blocks"][0])), "spectrum blocks: 6 entries exceed the limit 5"),
+    # _read_block (3, 6, 7, 9, 10, 21-25, 60, 63, 64, 78, 82, 87, 111, 115, 131, 135)
+    (lambda c: c["spectrum"]["blocks"].__setitem__(1, []), "block 1: expected an object, found list"),
+    (lambda c: _b1(c).pop("jordan"), "block 1: missing 'jordan'"),
+    (lambda c: _set(_b1(c), "nu", 2), "blocks must be listed as nu = 0..N-1"),
+    (lambda c: _b1(c).pop("pieces"), "block 1: missing 'pieces'"),
+    (lambda c: _set(_b1(c), "pieces", _b1(c)["pieces"][:1] * 44), "block 1 pieces: 44 entries exceed the limit 43"),
+    (lambda c: _set(_b1(c), "centre_row_zero", 1), "block 1 centre_row_zero: expected true or false, found int"),
+    (lambda c: _set(_b1(c), "exact_roots", _b1(c)["exact_roots"][:1] * 44), "block 1 exact_roots: 44 entries exceed the limit 43"),
+    (lambda c: _set(_b1(c), "factors", _b1(c)["factors"][:1] * 44), "block 1 factors: 44 entries exceed the limit 43"),
+    # _partition (4, 5, 10, 11, 20; _read_block 94)
+    (lambda c: _set(_b1(c)["pieces"][3], "indices", _b1(c)["pieces"][3]["indices"] + [0]),
+     "block 1: the pieces do not partition 0..42 (index 0)"),
+    (lambda c: _set(_b1(c)["pieces"][3], "indices", []), "block 1: the pieces do not cover 0..42"),
+    # _read_root (2, 5, 6, 17, 24, 60, 67, 68, 72)
+    (lambda c: _b1(c)["exact_roots"].__setitem__(0, []), "block 1: exact root 0: expected an object, found list"),
+    (lambda c: _b1_root(c, "1/2").pop("value_str"), "block 1: exact root 0: missing 'value_str'"),
+    (lambda c: _set(_b1_root(c, "1/2"), "by_piece", []), "block 1: exact root 0 by_piece: expected an object, found list"),
+    (lambda c: _set(_b1_root(c, "1/2"), "by_piece", {"1": True}), "block 1: exact root 0 by_piece[1]: expected an integer, found bool"),
+    (lambda c: _set(_b1_root(c, "1/2"), "value_str", 5), "block 1: exact root 0 value_str: expected a string, found int"),
+    (lambda c: _set(_b1_root(c, "1/2"), "multiplicity", 0), "block 1: exact root 0 multiplicity: 0 is outside 1..43"),
+    (lambda c: _set(_b1_root(c, "1/2"), "multiplicity", 44), "block 1: exact root 0 multiplicity: 44 is outside 1..43"),
+    # _read_piece (21, 49, 60, 71, 75, 79)
+    (lambda c: _b1(c)["pieces"].__setitem__(1, []), "block 1: piece 1: expected an object, found list"),
+    (lambda c: _b1(c)["pieces"][1].pop("label"), "block 1: piece 1: missing 'label'"),
+    (lambda c: _set(_b1(c)["pieces"][1], "indices", 5), "block 1: piece 1 index: expected a list, found int"),
+    (lambda c: _set(_b1(c)["pieces"][1], "indices", [1] * 44), "block 1: piece 1 index: 44 entries exceed the limit 43"),
+    (lambda c: _set(_b1(c)["pieces"][1], "label", "K" * 1001), "block 1: piece 1 label: a string of 1001 characters exceeds the limit 1000"),
+    (lambda c: _set(_b1(c)["pieces"][1], "charpoly", ["1"] * 45), "block 1: piece 1 charpoly: 45 entries exceed the limit 44"),
+]
+
+
+@pytest.mark.parametrize("edit,message", READING_FORGERIES)
+def test_reading_forgeries_by_whole_message(edit, message):
+    """Each malformed datum of the spectrum data is refused when it is read, under block_spectra, named in full."""
+    from test_replay_spectrum import _tampered
+    assert _tampered(edit) == "claim block_spectra: " + message
+
+
+def test_read_piece_cache_never_serves_a_record_of_other_types():
+    """A piece read before is served from the decoder's cache only for a record of the same exact types:
+    indices [True, 3] (equal to [1, 3] in Python) are refused, not served (kills _piece_key 24); a non-dict
+    piece and non-list indices are refused by name (2, 14); a charpoly with an object-form coefficient is
+    read, not hashed (27); 44 charpoly coefficients (a piece of 43 indices) are within the bound (78)."""
+    from test_replay_spectrum import block, genuine
+    import copy
+    content, w = genuine("novara-romani", 5)
+    dec = rs._Decoder(w.field)
+    p = copy.deepcopy(block(content, 1)["pieces"][1])
+    first = rs._read_piece(p, "P", dec)
+    again = rs._read_piece(copy.deepcopy(p), "P", dec)
+    assert (again.indices, again.label, again.charpoly) == (first.indices, first.label, first.charpoly) == (
+        [1, 3], "K1", first.charpoly)
+    with pytest.raises(CheckFailure, match=r"^P index: expected an integer, found bool$"):
+        rs._read_piece(dict(p, indices=[True, 3]), "P", dec)
+    for bad, message in (([], "P: expected an object, found list"), (dict(p, indices=5), "P index: expected a list, found int")):
+        with pytest.raises(CheckFailure) as info:
+            rs._read_piece(bad, "P", dec)
+        assert str(info.value) == message
+    obj = {"M": 5, "coeffs": ["1/2", "0", "0", "0"]}
+    assert rs._read_piece(dict(p, charpoly=[obj, "1"]), "P", dec).charpoly == [w.field(Fraction(1, 2)), w.field.one]
+    assert len(rs._read_piece(dict(p, charpoly=["1"] * 44), "P", dec).charpoly) == 44
+
+
+def test_decoder_default_name():
+    """A value refused without a name is named 'claim block_spectra: an exact value' (kills _Decoder.__call__
+    1, 2)."""
+    with pytest.raises(CheckFailure) as info:
+        rs._Decoder(F5)("x")
+    assert str(info.value) == "claim block_spectra: an exact value: 'x' is not a rational 'p' or 'p/q'"
