@@ -1211,12 +1211,17 @@ def test_read_piece_cache_never_serves_a_record_of_other_types():
         [1, 3], "K1", first.charpoly)
     with pytest.raises(CheckFailure, match=r"^P index: expected an integer, found bool$"):
         rs._read_piece(dict(p, indices=[True, 3]), "P", dec)
+    one = {"indices": [1], "label": "L", "charpoly": ["0", "1"]}
+    assert rs._read_piece(dict(one), "P", dec).indices == [1]
+    with pytest.raises(CheckFailure, match=r"^P index: expected an integer, found bool$"):
+        rs._read_piece(dict(one, indices=[True]), "P", dec)            # (True,) == (1,): a cache key must not match
     for bad, message in (([], "P: expected an object, found list"), (dict(p, indices=5), "P index: expected a list, found int")):
         with pytest.raises(CheckFailure) as info:
             rs._read_piece(bad, "P", dec)
         assert str(info.value) == message
     obj = {"M": 5, "coeffs": ["1/2", "0", "0", "0"]}
     assert rs._read_piece(dict(p, charpoly=[obj, "1"]), "P", dec).charpoly == [w.field(Fraction(1, 2)), w.field.one]
+    assert rs._read_piece(dict(p, charpoly=[obj, obj]), "P", dec).charpoly == [w.field(Fraction(1, 2))] * 2
     assert len(rs._read_piece(dict(p, charpoly=["1"] * 44), "P", dec).charpoly) == 44
 
 
