@@ -191,3 +191,81 @@ def test_region_sign_entries_refused_by_whole_message(edit, message):
     """Each of the fifteen sign records is required once, for a known end and condition, with the recomputed
     polynomial."""
     assert _failure(_edited(edit)) == message
+
+
+# ------------------------------------------------------------------ c = -1: the split at z = 1, Routh-Hurwitz for cubics
+
+
+def _roots_poly(*roots):
+    out = (F(1),)
+    for r in roots:
+        out = R._mul(out, (-F(r), F(1)))
+    return out
+
+
+def test_split_at_one():
+    """q = (z - 1) cubic with z = 1 simple: the cubic; z = 1 not a root, or a double root, refused by name
+    (kills _split_at_one's rem and multiple-root checks: cubic(2) or != 1 in place of cubic(1) != 0)."""
+    assert R._split_at_one(_roots_poly(1, F(1, 2), F(-1, 3), 2)) == _roots_poly(F(1, 2), F(-1, 3), 2)
+    assert R._split_at_one(_roots_poly(1, 2, 3, 4)) == _roots_poly(2, 3, 4)          # cubic(2) = 0: still simple at 1
+    for q, message in ((_roots_poly(2, 3, 4, 5), "z = 1 is not a root"), (_roots_poly(1, 1, 2, 3), "z = 1 is a multiple root")):
+        with pytest.raises(CheckFailure) as info:
+            R._split_at_one(q)
+        assert str(info.value) == "c_minus_one: " + message
+    cubic = R._split_at_one((F(-1), F(0), F(0), F(0), F(1)))                        # z^4 - 1 = (z - 1)(z^3 + z^2 + z + 1)
+    assert cubic == (F(1), F(1), F(1), F(1)) and R._eval(cubic, F(1)) == 4
+
+
+@pytest.mark.parametrize("roots,stable", [
+    ((F(1, 2), F(-1, 2), F(1, 3)), True), ((F(9, 10), F(-9, 10), 0), True),
+    ((F(1, 2), F(1, 2), 2), False), ((1, 0, 0), False), ((-1, 0, 0), False),         # a root on the circle: b0 or b3 = 0
+    ((F(-11, 10), 0, 0), False), ((F(1, 2), F(1, 3), F(-3, 2)), False),
+])
+def test_hurwitz_cubic_known_cases(roots, stable):
+    """Routh-Hurwitz for real cubics: the transformed coefficients of a cubic with all roots in the open unit
+    disc are returned; any root on or outside the circle is refused by name (kills the mutants of b_i > 0,
+    b1 b2 > b0 b3 and the default 0 of a vanishing coefficient)."""
+    cubic = _roots_poly(*roots)
+    if stable:
+        b = R._hurwitz_cubic(cubic)
+        assert len(b) == 4 and all(x > 0 for x in b) and b[1] * b[2] > b[0] * b[3]
+        assert b[0] == -R._eval(cubic, F(-1)) and b[3] == R._eval(cubic, F(1))          # w -> infinity, w = 0
+    else:
+        with pytest.raises(CheckFailure) as info:
+            R._hurwitz_cubic(cubic)
+        assert str(info.value) == "c_minus_one: the cubic is not Hurwitz-stable after the Moebius map"
+
+
+def test_hurwitz_cubic_against_float_roots():
+    """Every monic cubic z^3 + a z^2 + b z + c with a, b, c in {-3/2, -1, ..., 3/2} (343 cubics): stable by
+    Routh-Hurwitz iff numpy's roots all have modulus < 1 (cases within 1e-9 of the circle left out)."""
+    import itertools
+    import numpy as np
+    grid = [F(k, 2) for k in range(-3, 4)]
+    seen = {True: 0, False: 0}
+    for a, b, c in itertools.product(grid, repeat=3):
+        r = max(abs(np.roots([1.0, float(a), float(b), float(c)])))
+        if abs(r - 1) < 1e-9:
+            continue
+        try:
+            R._hurwitz_cubic((c, b, a, F(1)))
+            got = True
+        except CheckFailure:
+            got = False
+        assert got == (r < 1), (a, b, c, r)
+        seen[got] += 1
+    assert seen[True] > 10 and seen[False] > 100
+
+
+@pytest.mark.parametrize("edit,message", [
+    (lambda c: c["c_minus_one"].__setitem__("cubic", ["1"]), "c_minus_one: the recorded cubic is wrong"),
+    (lambda c: c["c_minus_one"].__setitem__("cubic", [0.5]), "c_minus_one cubic coefficient 0: expected a rational 'p/q', found float"),
+    (lambda c: c["c_minus_one"].__setitem__("cubic_hurwitz", [0.5, "1", "1", "1"]),
+     "c_minus_one cubic_hurwitz: expected a rational 'p/q', found float"),
+    (lambda c: c["c_minus_one"].__setitem__("cubic_hurwitz", ["1"]), "c_minus_one cubic_hurwitz: 1 entries, 4 required"),
+    (lambda c: c["c_minus_one"].__setitem__("cubic_hurwitz", 3), "c_minus_one cubic_hurwitz: expected a list, found int"),
+    (lambda c: c["c_minus_one"].__setitem__("cubic_hurwitz", ["1", "1", "1", "1"]), "c_minus_one: the recorded transformed cubic is wrong"),
+])
+def test_c_minus_one_records_by_whole_message(edit, message):
+    """The recorded cubic and its transform at c = -1, each malformed or wrong datum named in full."""
+    assert _failure(_edited(edit)) == message

@@ -594,20 +594,35 @@ def _check_claim(content, points, cells, point_inside):
     return ends[0], ends[1], paper
 
 
+def _split_at_one(q):
+    """The cubic with q = (z - 1) cubic, z = 1 a simple root of q (CheckFailure naming what fails)."""
+    cubic, rem = _divmod(q, (F(-1), F(1)))
+    expect(not rem, "c_minus_one: z = 1 is not a root")
+    expect(_eval(cubic, F(1)) != 0, "c_minus_one: z = 1 is a multiple root")
+    return cubic
+
+
+def _hurwitz_cubic(cubic):
+    """(b0, b1, b2, b3), b0 of w^3, of (1 - w)^3 cubic((1 + w)/(1 - w)) for a real cubic whose roots all
+    lie in the open unit disc, i.e. (Routh-Hurwitz for real cubics) b0, b1, b2, b3 > 0 and b1 b2 > b0 b3;
+    CheckFailure otherwise."""
+    b = [x.get((0, 0), F(0)) for x in _moebius([_bconst(v) for v in cubic])]
+    expect(all(x > 0 for x in b) and b[1] * b[2] > b[0] * b[3],
+           "c_minus_one: the cubic is not Hurwitz-stable after the Moebius map")
+    return b
+
+
 def _check_c_minus_one(content):
     """At c = -1 (C = 25/64 on every line): lambda = 1/4 is a simple root, the others < 1/4."""
     rec = decode.mapping(content.get("c_minus_one"), "c_minus_one", ("C", "q", "cubic", "cubic_hurwitz"))
     expect(decode.rational(rec["C"], "c_minus_one C") == F(25, 64), "c_minus_one: C must be 25/64")
     q = _trim([_eval(_at_y(qk, F(25, 64)), F(-1)) for qk in quartic_z()])
     expect(_poly(rec["q"], "c_minus_one q") == q, "c_minus_one: the recorded quartic is wrong")
-    cubic, rem = _divmod(q, (F(-1), F(1)))
-    expect(not rem, "c_minus_one: z = 1 is not a root")
+    cubic = _split_at_one(q)
     expect(_poly(rec["cubic"], "c_minus_one cubic") == cubic, "c_minus_one: the recorded cubic is wrong")
-    expect(_eval(cubic, F(1)) != 0, "c_minus_one: z = 1 is a multiple root")
-    b = [x.get((0, 0), F(0)) for x in _moebius([_bconst(v) for v in cubic])]
-    stable = all(x > 0 for x in b) and b[1] * b[2] > b[0] * b[3]
-    expect(stable, "c_minus_one: the cubic is not Hurwitz-stable after the Moebius map")
-    got = [decode.rational(x, "c_minus_one cubic_hurwitz") for x in decode.array(rec["cubic_hurwitz"], "cubic_hurwitz", length=4)]
+    b = _hurwitz_cubic(cubic)
+    recorded = decode.array(rec["cubic_hurwitz"], "c_minus_one cubic_hurwitz", length=4)
+    got = [decode.rational(x, "c_minus_one cubic_hurwitz") for x in recorded]
     expect(got == b, "c_minus_one: the recorded transformed cubic is wrong")
     return "at c = -1 (C = 25/64) lambda = 1/4 is a simple root and the other three have modulus < 1/4"
 
