@@ -1231,3 +1231,46 @@ def test_decoder_default_name():
     with pytest.raises(CheckFailure) as info:
         rs._Decoder(F5)("x")
     assert str(info.value) == "claim block_spectra: an exact value: 'x' is not a rational 'p' or 'p/q'"
+
+
+def _mi(c):
+    return c["spectrum"]["modular_image"]
+
+
+STATE_FORGERIES = [
+    # _read_header (kills 62, 66, 67, 72-76, 79, 82, 83, 108, 112, 116, 117)
+    (lambda c: c["spectrum"]["blocks"].pop(), "block_spectra: blocks must be listed as nu = 0..N-1"),
+    (lambda c: c["spectrum"].__setitem__("modular_image", []), "block_spectra: spectrum modular_image: expected an object, found list"),
+    (lambda c: _mi(c).pop("p"), "block_spectra: spectrum modular_image: missing 'p'"),
+    (lambda c: _mi(c).__setitem__("zeta_image", _mi(c)["p"] - 1),          # in range, of order 2
+     "block_spectra: modular image: p = 4611686018427388081 is not a prime = 1 mod 5, or its zeta image has not order M"),
+    (lambda c: _mi(c).__setitem__("zeta_image", _mi(c)["p"]),
+     "block_spectra: spectrum modular_image zeta_image: 4611686018427388081 is outside 1..4611686018427388080"),
+    # _state (57, 58, 65-68, 84-86)
+    (lambda c: c["spectrum"].__setitem__("real_weights", False), "block_spectra: recorded real_weights is wrong"),
+    # replay_spectrum_claim (8, 12, 14)
+    (lambda c: _set(next(x for x in c["claims"] if x["name"] == "convergence"), "values", []),
+     "convergence: values: expected an object, found list"),
+    (lambda c: next(x for x in c["claims"] if x["name"] == "convergence").pop("values"),
+     "convergence: values.one: recorded None, replay gives [[0, 1]]"),
+]
+
+
+@pytest.mark.parametrize("edit,message", STATE_FORGERIES)
+def test_state_forgeries_by_whole_message(edit, message):
+    """The header's block list and modular image, the real_weights flag and a claim's values, each forged
+    datum named in full."""
+    from test_replay_spectrum import _tampered
+    assert _tampered(edit) == "claim " + message
+
+
+def test_state_reads_the_claims_as_a_list():
+    """claims that are not a list are refused by name (kills _state 33, 39, 40)."""
+    from test_replay_spectrum import genuine
+    from certify.check.replay import Replay
+    content, w = genuine("novara-romani", 5)
+    r = Replay(content, w)
+    content["claims"] = {"a": 1}
+    with pytest.raises(CheckFailure) as info:
+        rs._state(r)
+    assert str(info.value) == "claims: expected a list, found dict"
