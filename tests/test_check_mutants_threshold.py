@@ -269,3 +269,81 @@ def test_hurwitz_cubic_against_float_roots():
 def test_c_minus_one_records_by_whole_message(edit, message):
     """The recorded cubic and its transform at c = -1, each malformed or wrong datum named in full."""
     assert _failure(_edited(edit)) == message
+
+
+# ------------------------------------------------------------------ the claim and the truth at critical points
+
+
+def _claim_edit(key, value):
+    return lambda c: c["claim"].__setitem__(key, value)
+
+
+@pytest.mark.parametrize("edit,message", [
+    (lambda c: c.__setitem__("claim", []), "claim: expected an object, found list"),
+    (lambda c: c["claim"].pop("sigma_upper"), "claim: missing 'sigma_upper'"),
+    (_claim_edit("lower_point", -1), "claim lower_point: -1 is outside 0..12"),
+    (_claim_edit("lower_point", 0), "cell 1: admissible is False, the claim says otherwise"),
+    (_claim_edit("lower_point", 12), "claim upper_point: 10 is outside 13..12"),
+    (_claim_edit("lower_point", 13), "claim lower_point: 13 is outside 0..12"),
+    (_claim_edit("upper_point", 7), "claim upper_point: 7 is outside 8..12"),
+    (_claim_edit("upper_point", 8), "cell 9: admissible is True, the claim says otherwise"),
+    (_claim_edit("upper_point", 12), "cell 11: admissible is False, the claim says otherwise"),
+    (_claim_edit("upper_point", 13), "claim upper_point: 13 is outside 8..12"),
+    (_claim_edit("sigma_lower", 0.5), "claim sigma_lower: expected a rational 'p/q', found float"),
+    (_claim_edit("sigma_lower", "1/3"), "claim sigma_lower: 1/3 is not the exact root of point 7"),
+    (_claim_edit("paper_sigma", 0.5), "claim paper_sigma: expected a rational 'p/q', found float"),
+    (_claim_edit("paper_sigma", "1/2"), "claim paper_sigma: 1/2 is not the paper's 29/2^10"),
+])
+def test_claim_refused_by_whole_message(edit, message):
+    """The claimed admissible interval: its point indices within range (lower in 0..n-1, upper above it),
+    the cells and points it calls admissible the replayed ones, its ends the exact roots, the paper's
+    29/2^10 (kills _check_claim 3, 6, 7, 11, 12, 26-28, 32, 35-39, 42-44, 48, 51-56, 72, 85, 89, 97, 102, 103)."""
+    assert _failure(_edited(edit)) == message
+
+
+def _truth_case(P, f, left=(True, 1), right=(True, 1), comp="resultant", own=True):
+    """_point_truth at point 0 of condition a0 with P(c, sigma), the critical polynomial f of the point, and
+    the (truth, sign at c = 1) of the cells on both sides."""
+    pt = ("a0" if own else "a1", comp, F(0), F(0), None)
+    return lambda rule: R._point_truth(0, pt, {"a0": (P, {comp: f})}, [{"a0": left}, {"a0": right}], "a0", rule)
+
+
+def _truth_failure(case, rule):
+    with pytest.raises(CheckFailure) as info:
+        case(rule)
+    return str(info.value)
+
+
+def test_point_truth_resultant_rule():
+    """The rule 'resultant' holds at a root sigma* of f when P(1, .) > 0 there and Res_sigma(P, f), a polynomial
+    in c, has no root in [-1, 1]: P = sigma + c gives Res(P, sigma - 2) = c + 2 (applies), Res(P, sigma) = c (a root
+    at 0: refused, kills _point_truth 84, 87), Res(P, sigma - 1) = c + 1 (a root at c = -1 exactly: refused,
+    kills 93), Res(sigma, sigma) = 0 (79); P(1, .) < 0 there refuses the rule (58)."""
+    P = {(0, 1): F(1), (1, 0): F(1)}                                            # sigma + c
+    assert _truth_case(P, (F(-2), F(1)))("resultant") is True
+    prefix = "point 0, condition a0: "
+    for f in ((F(0), F(1)), (F(-1), F(1))):
+        assert _truth_failure(_truth_case(P, f), "resultant") == (
+            prefix + "the resultant has a root in c in [-1, 1]; the rule does not apply")
+    assert _truth_failure(_truth_case({(0, 1): F(1)}, (F(0), F(1))), "resultant") == (
+        prefix + "the resultant in sigma vanishes identically")
+    assert _truth_failure(_truth_case(P, (F(-2), F(1)), left=(True, -1)), "resultant") == (
+        prefix + "rule 'resultant' needs P(1, .) > 0 there")
+
+
+def test_point_truth_other_rules_by_whole_message():
+    """'cell' at a point that is not critical for the condition needs the same truth on both sides (kills
+    _point_truth 8, 18); 'c=1' only at a root of P(1, .) (29); 'sign_at_1' needs P(1, .) < 0; 'undecided' gives
+    None; an unknown rule is refused."""
+    P = {(0, 1): F(1), (1, 0): F(1)}
+    other = _truth_case(P, (F(-2), F(1)), left=(True, 1), right=(False, 1), own=False)
+    assert _truth_failure(other, "cell") == (
+        "point 0, condition a0: its truth differs on the two sides of a point that is not critical for it")
+    assert _truth_failure(_truth_case(P, (F(-2), F(1))), "c=1") == (
+        "point 0, condition a0: rule 'c=1' at a root of the resultant polynomial")
+    assert _truth_case(P, (F(-2), F(1)), comp="c=1")("c=1") is False
+    assert _truth_case(P, (F(-2), F(1)), left=(False, -1))("sign_at_1") is False
+    assert _truth_failure(_truth_case(P, (F(-2), F(1))), "sign_at_1") == (
+        "point 0, condition a0: rule 'sign_at_1' but P(1, .) > 0 there")
+    assert _truth_case(P, (F(-2), F(1)))("undecided") is None
+    assert _truth_failure(_truth_case(P, (F(-2), F(1))), "guess") == "point 0, condition a0: unknown rule 'guess'"
