@@ -347,3 +347,16 @@ def test_point_truth_other_rules_by_whole_message():
         "point 0, condition a0: rule 'sign_at_1' but P(1, .) > 0 there")
     assert _truth_case(P, (F(-2), F(1)))("undecided") is None
     assert _truth_failure(_truth_case(P, (F(-2), F(1))), "guess") == "point 0, condition a0: unknown rule 'guess'"
+
+
+def test_check_claim_point_inside_the_interval_must_be_admissible():
+    """Three points, the cells between points 0 and 2 admissible, point 1 not: the claim (points 0 to 2)
+    is refused at point 1 by its whole message (kills _check_claim 72)."""
+    yes = {c: (True, 1) for c in R.CONDITIONS}
+    no = dict(yes, a0=(False, 1))
+    points = [("a0", "c=1", F(k), F(k), F(k)) for k in range(3)]
+    claim = {"lower_point": 0, "upper_point": 2, "sigma_lower": "0", "sigma_upper": "2", "paper_sigma": "29/1024"}
+    assert R._check_claim({"claim": claim}, points, [no, yes, yes, no], [False, True, False]) == (F(0), F(2), F(29, 1024))
+    with pytest.raises(CheckFailure) as info:
+        R._check_claim({"claim": claim}, points, [no, yes, yes, no], [False, False, False])
+    assert str(info.value) == "point 1: admissible is False, the claim says otherwise"
