@@ -360,3 +360,60 @@ def test_check_claim_point_inside_the_interval_must_be_admissible():
     with pytest.raises(CheckFailure) as info:
         R._check_claim({"claim": claim}, points, [no, yes, yes, no], [False, False, False])
     assert str(info.value) == "point 1: admissible is False, the claim says otherwise"
+
+
+# ------------------------------------------------------------------ points, cells and the primitives they use
+
+
+@pytest.mark.parametrize("edit,message", [
+    (lambda c: c.__setitem__("points", 3), "points: expected a list, found int"),
+    (lambda c: c.__setitem__("points", c["points"] * 20), "points: 260 entries exceed the limit 256"),
+    (lambda c: c["points"].__setitem__(0, []), "point 0: expected an object, found list"),
+    (lambda c: c["points"][0].pop("interval"), "point 0: missing 'interval'"),
+    (lambda c: c["points"][0].__setitem__("condition", "a9"), "point 0 condition: 'a9' is not one of ['D3', 'a0', 'a1', 'a2', 'a3', 'a4']"),
+    (lambda c: c["points"][0].__setitem__("component", "c=2"), "point 0 component: 'c=2' is not one of ['c=-1', 'c=1', 'resultant']"),
+    (lambda c: c["points"][0].__setitem__("interval", ["1"]), "point 0 interval: 1 entries, 2 required"),
+    (lambda c: c["points"][0].__setitem__("interval", [0.5, "1"]), "point 0 interval (lower): expected a rational 'p/q', found float"),
+    (lambda c: c["points"][0].__setitem__("interval", ["1", 0.5]), "point 0 interval (upper): expected a rational 'p/q', found float"),
+    (lambda c: c["points"][0].__setitem__("interval", ["1", "0"]), "point 0 interval: lower end 1 above upper end 0"),
+    (lambda c: c["points"][0].__setitem__("value", 0.5), "point 0 value: expected a rational 'p/q', found float"),
+    (lambda c: c["points"][1].__setitem__("value", "-1/8"), "point 1: -1/8 is not the root in its interval"),
+    (lambda c: c["points"][1].__setitem__("interval", [c["points"][0]["interval"][1], c["points"][1]["interval"][1]]),
+     "point 1: its interval is not above (and disjoint from) the previous one"),
+    (lambda c: c.__setitem__("cells", 3), "cells: expected a list, found int"),
+    (lambda c: c["cells"].pop(), "cells: 13 entries, 14 required"),
+    (lambda c: c["cells"].__setitem__(1, []), "cell 1: expected an object, found list"),
+    (lambda c: c["cells"][1].pop("truth"), "cell 1: missing 'truth'"),
+    (lambda c: c["cells"][1].__setitem__("sample", 0.5), "cell 1 sample: expected a rational 'p/q', found float"),
+    (lambda c: c["cells"][1].__setitem__("sample", c["points"][0]["interval"][1]), "cell 1: sample -2763/8704 is not above point 0"),
+    (lambda c: c["cells"][1].__setitem__("sample", c["points"][1]["interval"][0]), "cell 1: sample -1/8 is not below point 1"),
+    (lambda c: c["cells"][1].__setitem__("sample", "-31/256"), "cell 1: sample -31/256 is not below point 1"),   # inside point 1
+    (lambda c: c["cells"][1].__setitem__("truth", []), "cell 1 truth: expected an object, found list"),
+    (lambda c: c["cells"][1]["truth"].pop("a0"), "cell 1 truth: missing 'a0'"),
+    (lambda c: c["cells"][1]["truth"].__setitem__("a0", []), "cell 1 truth a0: expected an object, found list"),
+])
+def test_points_and_cells_refused_by_whole_message(edit, message):
+    """The critical points (isolating intervals of the critical polynomials' roots, sorted and disjoint, exact
+    values the roots) and the cells' samples (strictly between the points) and truths, each malformed datum
+    named in full (kills _check_points 3, 7, 11, 12, 15, 17, 20, 21, 30, 39, 40, 43, 48, 71, 77, 80, 90, 96,
+    _interval 2, 3, 6, 10, 15, 20, _check_cells 3, 4, 7, 11, 12, 17, 19, 22, 23, 30, 36, 45-47, 49, 54, 55, 57,
+    60, 61, 67)."""
+    assert _failure(_edited(edit)) == message
+
+
+def test_threshold_primitives_exact_values():
+    """_sign(0) = 0 (kills _sign 2, 4); _primitive: integers of content 1 and the same signs, [] for the zero
+    polynomial (kills _primitive 21, 22); _cauchy_bound 1 + max |a_k / a_n| and real_root_count for
+    non-monic, linear and sparse polynomials (kills _cauchy_bound 7, 10, 13); _isolates with the root at
+    the lower end (kills _isolates 8, 20); _cell_truth of a P vanishing at the sample (kills _cell_truth 8,
+    20, 21)."""
+    assert [R._sign(F(x)) for x in (0, F(-1, 3), 2)] == [0, -1, 1]
+    got = R._primitive((F(1, 2), F(-3, 4), F(0), F(3, 2)))
+    assert got == [2, -3, 0, 6] and all(type(x) is int for x in got)
+    assert R._primitive((F(0),)) == []
+    assert R._cauchy_bound((F(-1), F(1, 4))) == 5 and R.real_root_count((F(-1), F(1, 4))) == 1      # x/4 - 1: root 4
+    assert R._cauchy_bound((F(0), F(-10), F(1))) == 11 and R.real_root_count((F(0), F(-10), F(1))) == 2
+    assert R._cauchy_bound((F(-5), F(1))) == 6 and R.real_root_count((F(-5), F(1))) == 1
+    assert R._isolates((F(-1, 2), F(1)), F(1, 2), F(1)) is True
+    assert R._isolates((F(-1, 2), F(1)), F(0), F(1, 4)) is False
+    assert R._cell_truth({(0, 1): F(1)}, F(0)) == (-1, 0, False)            # P = sigma: P(., 0) = 0
