@@ -417,3 +417,34 @@ def test_threshold_primitives_exact_values():
     assert R._isolates((F(-1, 2), F(1)), F(1, 2), F(1)) is True
     assert R._isolates((F(-1, 2), F(1)), F(0), F(1, 4)) is False
     assert R._cell_truth({(0, 1): F(1)}, F(0)) == (-1, 0, False)            # P = sigma: P(., 0) = 0
+
+
+def _truth_rec(key, value):
+    return lambda c: c["cells"][1]["truth"]["a0"].__setitem__(key, value)
+
+
+@pytest.mark.parametrize("edit,message", [
+    (lambda c: c["cells"][1]["truth"]["a0"].pop("holds"), "cell 1 truth a0: missing 'holds'"),
+    (_truth_rec("roots", -1), "cell 1 (sigma = -1/4): condition a0 recorded -1, 1, True; replayed 0 roots in (-1, 1], "
+                              "sign 1 at c = 1, holds True"),
+    (_truth_rec("roots", -2), "cell 1 truth a0 roots: -2 is outside -1..64"),
+    (_truth_rec("roots", 65), "cell 1 truth a0 roots: 65 is outside -1..64"),
+    (_truth_rec("roots", 1.5), "cell 1 truth a0 roots: expected an integer, found float"),
+    (_truth_rec("sign_at_1", -2), "cell 1 truth a0 sign_at_1: -2 is outside -1..1"),
+    (_truth_rec("sign_at_1", 2), "cell 1 truth a0 sign_at_1: 2 is outside -1..1"),
+    (_truth_rec("sign_at_1", 0), "cell 1 (sigma = -1/4): condition a0 recorded 0, 0, True; replayed 0 roots in (-1, 1], "
+                                 "sign 1 at c = 1, holds True"),
+    (_truth_rec("holds", 1), "cell 1 truth a0 holds: expected true or false, found int"),
+    (lambda c: c.__setitem__("point_rules", 3), "point_rules: expected a list, found int"),
+    (lambda c: c["point_rules"].pop(), "point_rules: 12 entries, 13 required"),
+    (lambda c: c["point_rules"].__setitem__(0, []), "point_rules[0]: expected an object, found list"),
+    (lambda c: c["point_rules"][0].pop("a0"), "point_rules[0]: missing 'a0'"),
+    (lambda c: c["point_rules"][0].__setitem__("a0", "x" * 21), "point 0 rule a0: a string of 21 characters exceeds the limit 20"),
+    (lambda c: c["point_rules"][0].__setitem__("a0", 3), "point 0 rule a0: expected a string, found int"),
+])
+def test_cell_truths_and_point_rules_refused_by_whole_message(edit, message):
+    """A cell's recorded truth (roots in -1..64, the sign at c = 1 in -1..1, holds a boolean, all three as
+    replayed) and the point rules (one short string per condition and point), named in full (kills
+    _check_cells 67, 70, 71, 82-84, 88, 92, 94-96, 100, 104, 105, 107, 129, 130, _check_point_truths 3, 4, 7, 11,
+    12, 17, 20, 21, 36, 40, 41)."""
+    assert _failure(_edited(edit)) == message
