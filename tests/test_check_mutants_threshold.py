@@ -321,6 +321,8 @@ def test_point_truth_resultant_rule():
     kills 93), Res(sigma, sigma) = 0 (79); P(1, .) < 0 there refuses the rule (58)."""
     P = {(0, 1): F(1), (1, 0): F(1)}                                            # sigma + c
     assert _truth_case(P, (F(-2), F(1)))("resultant") is True
+    for root in (F(3, 2), F(-3, 2)):              # Res = c - 3/2 and c + 3/2: roots outside [-1, 1] (kills 105, 107)
+        assert _truth_case(P, (root, F(1)))("resultant") is True
     prefix = "point 0, condition a0: "
     for f in ((F(0), F(1)), (F(-1), F(1))):
         assert _truth_failure(_truth_case(P, f), "resultant") == (
