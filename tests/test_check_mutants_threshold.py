@@ -450,3 +450,13 @@ def test_cell_truths_and_point_rules_refused_by_whole_message(edit, message):
     _check_cells 67, 70, 71, 82-84, 88, 92, 94-96, 100, 104, 105, 107, 129, 130, _check_point_truths 3, 4, 7, 11,
     12, 17, 20, 21, 36, 40, 41)."""
     assert _failure(_edited(edit)) == message
+
+
+def test_hurwitz_cubic_refuses_a_pair_on_the_circle():
+    """(z^2 + 1)(z - 1/2): roots +-i on the unit circle; all b_i > 0 and b1 b2 = b0 b3 exactly, the Hurwitz
+    boundary, which must be refused (kills _hurwitz_cubic 23: >=)."""
+    cubic = (F(-1, 2), F(1), F(-1, 2), F(1))
+    b = [x.get((0, 0), F(0)) for x in R._moebius([R._bconst(v) for v in cubic])]
+    assert all(x > 0 for x in b) and b[1] * b[2] == b[0] * b[3]
+    with pytest.raises(CheckFailure, match="not Hurwitz-stable"):
+        R._hurwitz_cubic(cubic)
