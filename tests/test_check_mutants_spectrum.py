@@ -1,12 +1,15 @@
 """Tests written to kill the mutants of certify/check/replay_spectrum.py that survived mutmut 3.8.1
-(run 4, commit 8387985; docs/mutation-testing.md lists the run and the mutants shown equivalent).
+(runs 4 and 6, commits 8387985 and 503a3a4; docs/mutation-testing.md lists the runs and the mutants shown
+equivalent).
 
 Each test pins the documented behaviour of one function of the checker's spectral replay, mostly on
 inputs that genuine certificates never produce (a subdominant candidate in a disc, a negative exact
 candidate, an absent partner), with exact expected values; its docstring names the mutants it kills
-(mutmut's numbers of run 4).
+(mutmut's numbers of the run named in the section heading; run 4 where none is named).
 """
 
+import copy
+import itertools
 from fractions import Fraction
 from types import SimpleNamespace
 
@@ -15,7 +18,13 @@ import pytest
 from certify.check import replay_spectrum as rs
 from certify.check.errors import CheckFailure
 from certify.check.intervals import enclose_grid
+from certify.check.replay import Replay
+from certify.model.blocks import fourier_block
 from certify.model.field import field
+from certify.model.scheme import load_scheme
+
+from helpers import charpoly
+from test_replay_spectrum import _tampered, block, genuine, replay
 
 F5, F8 = field(5), field(8)
 
@@ -675,7 +684,6 @@ def test_conj_view_conjugates_only_when_asked():
 def test_derived_block_value_str_and_jordan_copy_are_checked_by_name():
     """A derived block whose value_str is not its value, or whose Jordan data is not a copy of its
     source's, is refused under block_spectra with the block named (kills _replay_derived 39, 40, 52, 53)."""
-    from test_replay_spectrum import _tampered, block
 
     def value_str(c):
         block(c, 4)["exact_roots"][0]["value_str"] = "0.5"
@@ -687,7 +695,6 @@ def test_derived_block_value_str_and_jordan_copy_are_checked_by_name():
 
 
 # ------------------------------------------------------------------ run 6: the claims' decision rules
-import itertools
 
 
 def _unit_row_replay(F, rows):
@@ -872,12 +879,10 @@ def test_condition4_claim_of_a_block_without_a_K3_piece(monkeypatch):
 
 
 def _b1_root(c, value):
-    from test_replay_spectrum import block
     return next(x for x in block(c, 1)["exact_roots"] if x["value"] == value)
 
 
 def _b1(c):
-    from test_replay_spectrum import block
     return block(c, 1)
 
 
@@ -917,14 +922,12 @@ STEP_FORGERIES = [
 def test_step_forgeries_by_whole_message(edit, message):
     """One forged datum of block 1 (Novara-Romani, N = 5) per step, refused by its whole message: the claim,
     the block, the datum and both the recorded and the replayed value."""
-    from test_replay_spectrum import _tampered
     assert _tampered(edit) == "claim " + message
 
 
 def test_a_zero_entry_in_by_piece_is_harmless():
     """by_piece {"1": 1, "3": 0}: piece 3 ({(3,0)}, a linear piece with another root) holds 1/2 zero times,
     as recorded (kills _replay_exact_roots 55, 57: a missing replayed count read as None)."""
-    from test_replay_spectrum import block, genuine, replay
     content, w = genuine("novara-romani", 5)
     for nu in (1, 4):
         next(x for x in block(content, nu)["exact_roots"] if x["value"] == "1/2")["by_piece"] = {"1": 1, "3": 0}
@@ -1010,14 +1013,12 @@ def test_jordan_short_of_the_multiplicity_names_the_claim(mu, claim):
 def test_derivation_records_by_whole_message(nu, derived_from):
     """A derived block must name block N - nu, and a recomputed one must name none (kills
     _check_derivations 1, 14, 15, 19, 20, 28, 29)."""
-    from test_replay_spectrum import _tampered, block
     assert _tampered(lambda c: _set(block(c, nu), "derived_from", derived_from)) == (
         f"claim block_spectra: block {nu}: must be derived from the recomputed block N - nu")
 
 
 def test_unexpected_jordan_data_names_jordan_eta():
     """Jordan data of an eigenvalue other than 1/4 and 1/2 (kills _replay_jordan 34, 42, 43)."""
-    from test_replay_spectrum import _tampered
     assert _tampered(lambda c: _set(_b1(c)["jordan"], "1/8", dict(_b1(c)["jordan"]["1/2"]))) == (
         "claim jordan_eta: block 1: unexpected Jordan data")
 
@@ -1048,9 +1049,6 @@ def test_exact_str_and_short():
 def test_charpoly_of_pieces_beyond_the_raw_powers():
     """Pieces of 10 and 13 indices (h = 5, 7 > RAW_POWERS = 4: the powers are reduced mod Phi_M) against an
     independent Faddeev-LeVerrier (kills _charpoly 57-61)."""
-    from helpers import charpoly
-    from certify.model.blocks import fourier_block
-    from certify.model.scheme import load_scheme
     w = load_scheme("li-ma-bao").weights(12)
     rows = fourier_block(w, 5).rows
     assert rs.RAW_POWERS == 4
@@ -1111,8 +1109,6 @@ def test_read_lambda_refuses_by_whole_message(values, message):
 
 
 def _factor_record(edit, derived=False):
-    from test_replay_spectrum import block, genuine
-    import copy
     content, w = genuine("novara-romani", 5)
     fd = copy.deepcopy(block(content, 1)["factors"][0])
     edit(fd)
@@ -1191,7 +1187,6 @@ READING_FORGERIES = [
 @pytest.mark.parametrize("edit,message", READING_FORGERIES)
 def test_reading_forgeries_by_whole_message(edit, message):
     """Each malformed datum of the spectrum data is refused when it is read, under block_spectra, named in full."""
-    from test_replay_spectrum import _tampered
     assert _tampered(edit) == "claim block_spectra: " + message
 
 
@@ -1200,8 +1195,6 @@ def test_read_piece_cache_never_serves_a_record_of_other_types():
     indices [True, 3] (equal to [1, 3] in Python) are refused, not served (kills _piece_key 24); a non-dict
     piece and non-list indices are refused by name (2, 14); a charpoly with an object-form coefficient is
     read, not hashed (27); 44 charpoly coefficients (a piece of 43 indices) are within the bound (78)."""
-    from test_replay_spectrum import block, genuine
-    import copy
     content, w = genuine("novara-romani", 5)
     dec = rs._Decoder(w.field)
     p = copy.deepcopy(block(content, 1)["pieces"][1])
@@ -1260,14 +1253,11 @@ STATE_FORGERIES = [
 def test_state_forgeries_by_whole_message(edit, message):
     """The header's block list and modular image, the real_weights flag and a claim's values, each forged
     datum named in full."""
-    from test_replay_spectrum import _tampered
     assert _tampered(edit) == "claim " + message
 
 
 def test_state_reads_the_claims_as_a_list():
     """claims that are not a list are refused by name (kills _state 33, 39, 40)."""
-    from test_replay_spectrum import genuine
-    from certify.check.replay import Replay
     content, w = genuine("novara-romani", 5)
     r = Replay(content, w)
     content["claims"] = {"a": 1}

@@ -27,6 +27,7 @@ os.chdir(root)
 sys.path.insert(0, root)
 sys.path.insert(0, os.path.join(root, 'tests'))
 
+
 def _run(name):
     os.environ['MUTANT_UNDER_TEST'] = name
     buf = io.StringIO()

@@ -4,9 +4,16 @@ meta file that mutmut updates after every mutant).
 
 usage: python tools/mutants_survivors.py CLONE MODULE_RELPATH OUT   (MODULE_RELPATH e.g.
 certify/check/replay_spectrum.py; needs /tmp/mutvenv/bin/mutmut, or set MUTMUT)"""
-import json, os, re, subprocess, sys
+import json, os, re, subprocess, sys, time
 clone, mod, out = sys.argv[1:4]
-d = json.load(open(f"{clone}/mutants/{mod}.meta"))["exit_code_by_key"]
+for attempt in range(10):          # mutmut rewrites the meta file after every mutant: a read may catch it half-written
+    try:
+        d = json.load(open(f"{clone}/mutants/{mod}.meta"))["exit_code_by_key"]
+        break
+    except json.JSONDecodeError:
+        time.sleep(0.5)
+else:
+    sys.exit(f"{clone}/mutants/{mod}.meta: not readable as JSON after 10 tries")
 seen = set(re.findall(r"^##### (\S+)", open(out).read(), re.M)) if os.path.exists(out) else set()
 sel = [k for k, v in d.items() if v in (0, 33, 5) and k not in seen]
 with open(out, "a") as f:
