@@ -460,3 +460,106 @@ def test_hurwitz_cubic_refuses_a_pair_on_the_circle():
     assert all(x > 0 for x in b) and b[1] * b[2] == b[0] * b[3]
     with pytest.raises(CheckFailure, match="not Hurwitz-stable"):
         R._hurwitz_cubic(cubic)
+
+
+# ------------------------------------------------------------------ run 7: the 75 survivors of run 6d
+
+
+def _cond(k, key, value):
+    return lambda c: c["conditions"][k].__setitem__(key, value)
+
+
+def _term(k, key, n, value):
+    return lambda c: c["conditions"][k][key].__setitem__(n, value)
+
+
+def _many_terms(count):
+    return [[i // 65, i % 65, "1"] for i in range(count)]
+
+
+@pytest.mark.parametrize("edit,message", [
+    (lambda c: c.__setitem__("conditions", {}), "conditions: expected a list, found dict"),
+    (lambda c: c["conditions"].pop(), "conditions: 5 entries, 6 required"),
+    (lambda c: c["conditions"].append(c["conditions"][0]), "conditions: 7 entries, 6 required"),
+    (lambda c: c["conditions"].__setitem__(2, 7), "condition a2: expected an object, found int"),
+    (lambda c: c["conditions"][2].pop("poly_c_sigma"), "condition a2: missing 'poly_c_sigma'"),
+    (lambda c: c["conditions"][2].pop("critical"), "condition a2: missing 'critical'"),
+    (_cond(2, "name", "a3"), "conditions[2]: name 'a3', expected 'a2'"),
+    (_cond(2, "name", "n" * 25), "conditions[2]: name 'nnnnnnnnnnnnnnnnnnnn', expected 'a2'"),
+    (_cond(2, "name", ["a2"]), "conditions[2]: name \"['a2']\", expected 'a2'"),
+    (_cond(1, "poly_cC", "x"), "condition a1: poly_cC: expected a list, found str"),
+    (_cond(1, "poly_cC", _many_terms(257)), "condition a1: poly_cC: 257 entries exceed the limit 256"),
+    (_cond(1, "poly_cC", _many_terms(256)), "condition a1: the recorded polynomial in (c, C) is not the one of (4.5)"),
+    (_term(1, "poly_cC", 0, "x"), "condition a1: poly_cC term 0: expected a list, found str"),
+    (_term(1, "poly_cC", 0, [0, 0]), "condition a1: poly_cC term 0: 2 entries, 3 required"),
+    (_term(1, "poly_cC", 0, [-1, 0, "1"]), "condition a1: poly_cC term 0 (power of c): -1 is outside 0..64"),
+    (_term(1, "poly_cC", 0, [65, 0, "1"]), "condition a1: poly_cC term 0 (power of c): 65 is outside 0..64"),
+    (_term(1, "poly_cC", 0, [0, -1, "1"]), "condition a1: poly_cC term 0 (power of y): -1 is outside 0..64"),
+    (_term(1, "poly_cC", 0, [0, 65, "1"]), "condition a1: poly_cC term 0 (power of y): 65 is outside 0..64"),
+    (_term(1, "poly_cC", 1, [0, 0, "1"]), "condition a1: poly_cC: the monomial c^0 y^0 is recorded twice"),
+    (_term(1, "poly_cC", 0, [0, 0, 1]), "condition a1: poly_cC term 0 (coefficient): expected a rational 'p/q', found int"),
+    (_term(3, "poly_c_sigma", 0, [0, 0, 1]),
+     "condition a3: poly_c_sigma term 0 (coefficient): expected a rational 'p/q', found int"),
+    (_cond(3, "critical", []), "condition a3: critical: expected an object, found list"),
+    (lambda c: c["conditions"][3]["critical"].pop("resultant"), "condition a3: critical: missing 'resultant'"),
+    (lambda c: c["conditions"][3]["critical"]["c=1"].__setitem__(0, 1),
+     "condition a3: critical c=1 coefficient 0: expected a rational 'p/q', found int"),
+])
+def test_conditions_refused_by_whole_message(edit, message):
+    """The recorded conditions (six, in the order a0..a4, D3), their names (shown cut to 20 characters),
+    bivariate polynomials (at most 256 terms, powers in 0..64, no monomial twice) and critical polynomials,
+    each malformed datum named in full (kills _check_conditions 3, 4, 7, 11, 12, 20, 22, 25, 26, 37, 43, 46,
+    52, 69, 78, 81, 82, 90 and _bipoly 2, 6, 10, 18-20, 24, 29-31, 35, 39, 45 of run 6d)."""
+    assert _failure(_edited(edit)) == message
+
+
+def test_poly_length_limit():
+    """_poly reads at most MAX_DEGREE + 1 = 65 coefficients: 65 are read, 66 refused by their whole message
+    (kills _poly 6-8 of run 6d)."""
+    assert R._poly(["1"] * 65, "p") == (F(1),) * 65
+    with pytest.raises(CheckFailure) as info:
+        R._poly(["1"] * 66, "p")
+    assert str(info.value) == "p: 66 entries exceed the limit 65"
+
+
+@pytest.mark.parametrize("edit,message", [
+    (lambda c: c.pop("claim"), "content: missing 'claim'"),
+    (lambda c: c.pop("region"), "content: missing 'region'"),
+    (lambda c: c.__setitem__("schema", "s" * 70), "unknown schema 'ssssssssssssssssssssssssssssssssssssssssssssssssssssssssssss'"
+                                                  " (expected certify-threshold/1)"),
+    (lambda c: c.__setitem__("schema", 3), "unknown schema '3' (expected certify-threshold/1)"),
+    (lambda c: c.__setitem__("tool", []), "tool: expected an object, found list"),
+    (lambda c: c["tool"].pop("version"), "tool: missing 'version'"),
+    (lambda c: c["tool"].__setitem__("name", "t" * 50), "tool 'tttttttttttttttttttttttttttttttttttttttt' is not certify"),
+])
+def test_content_and_tool_refused_by_whole_message(edit, message):
+    """The content's keys, its schema and its tool, named in full (strings cut to 60 and 40 characters)
+    (kills verify_threshold_content 2, 5-8, 28, 34, 37, 40, 43, 44, 47, 48, 54, 62, 65 of run 6d)."""
+    assert _failure(_edited(edit)) == message
+
+
+def test_content_must_be_an_object():
+    assert _failure([]) == "content: expected an object, found list"
+
+
+def test_sturm_and_division_primitives():
+    """roots_in refuses the zero polynomial by its whole message (kills roots_in 2, 6-8); _divide_one_plus_c
+    divides exactly and refuses a polynomial that 1 + c does not divide (kills _divide_one_plus_c 28, 32, 33);
+    _sign_at is the sign of p(a/b), for even and odd degrees (kills _sign_at 7); _int_rem keeps integers
+    exact beyond 2^53 (kills _int_rem 14: true division)."""
+    with pytest.raises(CheckFailure) as info:
+        R.roots_in((), F(0), F(1))
+    assert str(info.value) == "Sturm count of the zero polynomial"
+    p = {(0, 0): F(2), (1, 0): F(2), (1, 1): F(3), (2, 1): F(3)}          # (1 + c)(2 + 3 c y)
+    assert R._divide_one_plus_c(p) == {(0, 0): F(2), (1, 1): F(3)}
+    with pytest.raises(CheckFailure) as info:
+        R._divide_one_plus_c({(0, 0): F(1), (0, 1): F(1)})
+    assert str(info.value) == "a4: 1 + c does not divide a4 along the sigma-line"
+    assert [R._sign_at([1], F(x)) for x in (0, 5)] == [1, 1]
+    assert [R._sign_at([-1, 2], F(x)) for x in (0, F(1, 2), 1, F(-3, 7))] == [-1, 0, 1, -1]
+    assert [R._sign_at([1, 0, -4], F(x)) for x in (0, F(1, 2), 1)] == [1, 0, -1]
+    big = 2 ** 60 + 1
+    got = R._int_rem([0, 0, big], [1, 1])                                 # big x^2 mod (x + 1) = big
+    assert got == [big] and type(got[0]) is int
+    got = R._int_rem([0, 3, big], [1, 3])                                 # 3-multiple of the remainder
+    assert got == [big - 9] and type(got[0]) is int
