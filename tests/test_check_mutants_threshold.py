@@ -1,5 +1,5 @@
 """Tests written to kill the mutants of certify/check/replay_threshold.py that survived mutmut 3.8.1
-(run 6, docs/mutation-testing.md lists the run and the mutants shown equivalent).
+(runs 6, 6d and 7; docs/mutation-testing.md lists the runs and the mutants shown equivalent).
 
 Each test pins the documented behaviour of one function of the checker's replay of the Condition 4.a
 threshold certificate, with exact expected values or whole messages; its docstring names the
@@ -563,3 +563,44 @@ def test_sturm_and_division_primitives():
     assert got == [big] and type(got[0]) is int
     got = R._int_rem([0, 3, big], [1, 3])                                 # 3-multiple of the remainder
     assert got == [big - 9] and type(got[0]) is int
+
+
+def test_determinant_and_sylvester_resultant_exact_values():
+    """_det by Gaussian elimination with a row swap (sign) and a nontrivial scale (kills _det 5, 20);
+    _sylvester_det against the product formula Res(f, g) = lc(f)^deg g prod g(roots of f), and for two
+    constants (no rows: 1) (kills _sylvester_det 40, 41)."""
+    assert R._det([[F(0), F(2)], [F(3), F(5)]]) == -6
+    assert R._det([[F(2), F(1), F(0)], [F(4), F(2), F(1)], [F(0), F(1), F(3)]]) == -2
+    assert R._det([[F(1), F(2)], [F(2), F(4)]]) == 0
+    assert R._det([]) == 1
+    # Res(f, g) = lc(f)^deg g * prod g(roots of f): f = 2 (x - 1)(x - 2), g = x + 3: 2 * (1 + 3)(2 + 3) = 40
+    f, g = (F(4), F(-6), F(2)), (F(3), F(1))
+    assert R._sylvester_det(f, g) == 40
+    assert R._sylvester_det((F(3),), (F(5),)) == 1
+    assert R._sylvester_det((F(3),), (F(1), F(2))) == 3            # Res(3, 2x + 1) = 3^1
+
+
+def test_bivariate_evaluation_and_critical_polynomials():
+    """_at_c with a missing power of y and of the zero polynomial (kills _at_c 14, 16, 17, 21, 23); _monic of
+    the zero polynomial (kills _monic 2); critical_polynomials of a P constant in c (its resultant is [1]) and
+    of degree 1 in c (Res_c(sigma c + 1, sigma) = sigma), and of a P vanishing identically at c = 1,
+    refused by its whole message (kills critical_polynomials 15-17, 38)."""
+    p = {(0, 0): F(1), (1, 2): F(3)}                                 # 1 + 3 c y^2
+    assert R._at_c(p, 2) == (F(1), F(0), F(6))
+    assert R._at_c({}, 2) == ()
+    assert R._monic(()) == () and R._monic((F(2), F(4))) == (F(1, 2), F(1))
+    P = {(0, 0): F(-1), (0, 1): F(2)}                                # 2 sigma - 1, no c
+    assert R.critical_polynomials(P) == {"c=1": (F(-1, 2), F(1)), "c=-1": (F(-1, 2), F(1)), "resultant": (F(1),)}
+    P = {(1, 1): F(1), (0, 0): F(1)}                                 # sigma c + 1: Res_c(P, sigma) = sigma
+    assert R.critical_polynomials(P)["resultant"] == (F(0), F(1))
+    with pytest.raises(CheckFailure) as info:
+        R.critical_polynomials({(1, 1): F(1), (0, 1): F(-1)})          # (c - 1) sigma
+    assert str(info.value) == "critical polynomial c=1 is identically zero"
+
+
+def test_bivariate_constants_and_degrees():
+    """A bivariate polynomial stores no zero coefficient: _bconst(0) is {} (kills _bconst 2); _degrees is
+    (degree in c, degree in y), (0, 0) for the zero polynomial (kills _degrees 2, 4, 5, 7, 9, 10)."""
+    assert R._bconst(0) == {} and R._bconst(F(1, 3)) == {(0, 0): F(1, 3)}
+    assert R._degrees({}) == (0, 0)
+    assert R._degrees({(2, 0): F(1), (1, 3): F(-1)}) == (2, 3)
