@@ -3,7 +3,8 @@
 
 Each test pins the documented behaviour of one function of the checker's replay of the Condition 4.a
 threshold certificate, with exact expected values or whole messages; its docstring names the
-mutants it kills (mutmut's numbers of run 6).
+mutants it kills (mutmut's numbers; replay_threshold.py did not change from run 6d to run 7, so they
+agree, and the run-7 tests say which run).
 """
 
 import copy
