@@ -35,6 +35,7 @@ from .executor import (ExecutorError, ExecutorSpec, Lost, check_available, map_u
                        parse_executor)
 from .frontier import FrontierError
 from .model.numtheory import prime_factors
+from .valences import skip_notes
 from .model.scheme import MAX_VALENCE, SchemeError, available_schemes, load_scheme, scheme_from_data
 
 __all__ = ["main", "parse_valences", "format_table", "run_valences"]
@@ -236,13 +237,9 @@ def _plan(schemes, valences, args, notes, errors):
     tasks = []
     for scheme in schemes:
         first = True
-        for N in valences:
-            if N == 4 and 4 not in scheme.explicit_valences():
-                notes.append(f"{scheme.name}: N = 4 is the regular valence; skipped")
-                continue
-            if not scheme.defines(N):
-                notes.append(f"{scheme.name}: no weights for N = {N}; skipped")
-                continue
+        kept, skipped = skip_notes(scheme, valences)
+        notes += skipped
+        for N in kept:
             if first:
                 # the first valence's weights here, before any file is written (an error in a weight of
                 # every valence stops the scheme now); the others' in the workers that certify them (once,

@@ -51,6 +51,7 @@ from . import __version__
 from .executor import Lost, check_available, map_unordered, open_executor, parse_executor
 from .model.nets import CHECKS, layout
 from .model.scheme import SchemeError, available_schemes, load_scheme, scheme_from_data
+from .valences import skip_notes
 
 __all__ = ["frontier_main", "frontier_valence", "parse_depths", "subtree_at", "tree_nodes", "summarise", "format_text",
            "format_markdown", "approx_nets", "approx_refine", "approx_inequalities", "approx_first_failure",
@@ -860,13 +861,9 @@ def _schemes(text):
 def _tasks(schemes, valences, depths, diagnose, only_5a, notes):
     tasks = []
     for scheme in schemes:
-        for N in valences:
-            if N == 4 and 4 not in scheme.explicit_valences():
-                notes.append(f"{scheme.name}: N = 4 is the regular valence; skipped")
-            elif not scheme.defines(N):
-                notes.append(f"{scheme.name}: no weights for N = {N}; skipped")
-            else:
-                tasks.append((scheme.path, scheme.data, N, depths, diagnose, only_5a))
+        kept, skipped = skip_notes(scheme, valences)
+        notes += skipped
+        tasks += [(scheme.path, scheme.data, N, depths, diagnose, only_5a) for N in kept]
     return sorted(tasks, key=lambda t: -t[2])          # costly valences first: balanced jobs
 
 
