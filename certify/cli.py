@@ -35,8 +35,8 @@ from .executor import (ExecutorError, ExecutorSpec, Lost, check_available, map_u
                        parse_executor)
 from .frontier import FrontierError
 from .model.numtheory import prime_factors
-from .valences import skip_notes
 from .model.scheme import MAX_VALENCE, SchemeError, available_schemes, load_scheme, scheme_from_data
+from .valences import skip_notes
 
 __all__ = ["main", "parse_valences", "format_table", "run_valences"]
 

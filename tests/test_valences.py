@@ -1,5 +1,6 @@
 """Skipped valences are said once per scheme, as runs (certify.valences)."""
 
+from certify.cli import parse_valences
 from certify.model.scheme import load_scheme
 from certify.valences import show_valences, skip_notes
 
@@ -9,6 +10,8 @@ def test_show_valences_runs():
     assert show_valences([7]) == "7"
     assert show_valences([9, 3, 5, 6, 7, 7]) == "3, 5..7, 9"
     assert show_valences(range(3, 501)) == "3..500"
+    ns = [3, 5, 6, 7, 10, 12, 13]
+    assert parse_valences(show_valences(ns)) == ns          # what the note says can be typed back as --N
 
 
 def test_skip_notes_one_line_per_kind():
