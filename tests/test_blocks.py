@@ -1,6 +1,7 @@
 """Fourier blocks: the tensor-product case, eq. (3.1), the characteristic polynomial of Section 4,
 and the block decomposition of the full matrix."""
 
+import copy
 from fractions import Fraction
 
 import numpy as np
@@ -8,7 +9,7 @@ import pytest
 
 from certify.model.blocks import fourier_block, fourier_blocks, fourier_sums, full_matrix
 from certify.conditions import fourier_sum
-from certify.model.scheme import load_scheme
+from certify.model.scheme import load_scheme, scheme_from_data
 from certify.model.topology import INDEX, POINTS
 from helpers import PAPER_SCHEMES, VALENCES, charpoly, polymul
 
@@ -171,3 +172,34 @@ def test_fourier_sums_equal_the_definition(name, N):
     for family in ("alpha", "beta", "gamma"):
         assert fourier_sums(w, family) == [fourier_sum(w, family, nu) for nu in range(N)]
         assert fourier_sums(w, family, [N - 1, 0]) == [fourier_sum(w, family, N - 1), fourier_sum(w, family, 0)]
+
+
+def _gamma_mode(name, k, t):
+    """The scheme with gamma_j + t cos(2 pi k (j - 1) / N) in its general rule (a symmetric Fourier mode
+    of the face weights, centred on the symmetry axis j = 1; docs/families.md)."""
+    base = load_scheme(name)
+    data = copy.deepcopy(base.data)
+    gamma = data["valence"]["general"]["gamma"]
+    data["valence"]["general"]["gamma"] = {
+        key: f"{value} + ({t})*cos(2*pi*{k}*({'j' if key == 'default' else key}-1)/N)" for key, value in gamma.items()}
+    data["name"] = f"{name}-mode{k}"
+    return base, scheme_from_data(data, "a Fourier-mode variant")
+
+
+@pytest.mark.parametrize("N,k", [(7, 2), (8, 3), (8, 4), (9, 2)])
+def test_a_fourier_mode_of_the_gammas_moves_only_its_blocks(N, k):
+    """Block nu depends on the weights only through their nu-th Fourier sums (3.2): adding t cos(2 pi k
+    (j - 1) / N) to every gamma_j changes C_nu by t N / 2 at nu = k, N - k (by t N at k = N/2) and by 0
+    elsewhere, and leaves every entry of every other block exactly unchanged (docs/families.md: the
+    first family class of issue 11)."""
+    t = Fraction(1, 64)
+    base, moved = _gamma_mode("novara-romani", k, t)
+    w0, w1 = base.weights(N), moved.weights(N)
+    assert w0.field.M == w1.field.M
+    C0, C1 = fourier_sums(w0, "gamma"), fourier_sums(w1, "gamma")
+    shift = t * N if 2 * k == N else t * N / 2
+    assert [C1[nu] - C0[nu] for nu in range(N)] == [shift if nu in (k, N - k) else 0 for nu in range(N)]
+    for nu in range(N):
+        b0, b1 = fourier_block(w0, nu), fourier_block(w1, nu)
+        same = all(b0.entry(i, j) == b1.entry(i, j) for i in range(43) for j in range(43))
+        assert same == (nu not in (k, N - k)), nu
