@@ -35,7 +35,7 @@ from .check.replay_threshold import COMPONENTS, CONDITIONS, SCHEMA
 from .model.field import field
 
 __all__ = ["SIGMA_LOWER", "SIGMA_UPPER", "PAPER_SIGMA", "build_threshold_certificate", "conditions_cC",
-           "admissible", "admissible_C_intervals", "approx_quartic_roots", "approx_draw_region"]
+           "admissible", "admissible_C_intervals", "c_interval", "approx_quartic_roots", "approx_draw_region"]
 
 SIGMA_LOWER = Fraction(9, 320)
 SIGMA_UPPER = Fraction(19, 48)
@@ -376,6 +376,18 @@ def _d3_root_ball(c, larger, prec=128):
     return hi if larger else lo
 
 
+def c_interval(c):
+    """The ends of the admissible open C-interval at an exact real c in [-1, 1] (a Fraction or an element
+    of any cyclotomic field): {"upper": end, "lower": end, "D3_quadratic": coefficients}, each end as in
+    :func:`admissible_C_intervals`."""
+    cC = conditions_cC()
+    out = {"D3_quadratic": _in_C(cC["D3"], c)}
+    for side, names, larger in (("upper", _UPPER, True), ("lower", _LOWER, False)):
+        out[side] = next(((n, v) for n in names if (v := _end(n, _linear_end(cC[n], c), c)) is not None),
+                         ("D3", _d3_root_ball(c, larger)))
+    return out
+
+
 def admissible_C_intervals(N):
     """Per nu = 0..N-1, the exact admissible open C-interval at c = cos(2 pi nu/N) (Q(zeta_N)).
 
@@ -389,15 +401,10 @@ def admissible_C_intervals(N):
     the line C = 25/64 - sigma (1 + c): (sigma_lo, sigma_hi) with sigma = (25/64 - C)/(1 + c), exact
     or an Arb ball; None at c = -1, where the line is the single point C = 25/64."""
     F = field(N)
-    cC = conditions_cC()
     out = []
     for nu in range(N):
         c = F.cos_turns(Fraction(nu, N))
-        entry = {"nu": nu, "c": c, "D3_quadratic": _in_C(cC["D3"], c)}
-        for side, names, larger in (("upper", _UPPER, True), ("lower", _LOWER, False)):
-            entry[side] = next(((n, v) for n in names
-                                if (v := _end(n, _linear_end(cC[n], c), c)) is not None),
-                               ("D3", _d3_root_ball(c, larger)))
+        entry = {"nu": nu, "c": c, **c_interval(c)}
         one_plus = 1 + c
         entry["sigma"] = None if one_plus.is_zero() else tuple(
             (Fraction(25, 64) - v) / one_plus if n != "D3" else (25 / 64 - v) / one_plus.to_acb(128).real

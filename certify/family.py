@@ -1,0 +1,244 @@
+"""Scheme families, first class: one symmetric Fourier mode of the face weights (issue 11; docs/families.md).
+
+The family of a scheme S, a mode k and a parameter t is S_t: every gamma_j of S's general rule plus
+t cos(2 pi k (j - 1) / N) (the symmetry axis of gamma is j = 1).  For one valence N, with
+3 <= k < N/2, :func:`analyse` proves, by exact computation in Q(zeta_M):
+
+1. S is certified at N (the main job's proof, :func:`certify.api.certify_valence`), with the eigenvalue
+   eta = 1/4 in blocks other than k and N - k;
+2. every Fourier block of S_1 other than k, N - k equals S's entry by entry; blocks k and N - k differ
+   from S's in one diagonal entry (i, i), by s, where the entry of S is C_k; the entries of a block are
+   linear in the weights and the weights of S_t are affine in t, so the same holds for every t, with
+   the difference t s (eq. (3.1)-(3.2));
+3. that entry lies in a piece (strongly connected component) of four indices whose characteristic
+   polynomial, at t = 0 and at t = 1, is the quartic of (4.5) at c = cos(2 pi k/N) and C = C_k,
+   C_k + s; both sides are affine in t, so for every t the piece's eigenvalues are the quartic's
+   roots at C = C_k + t s; the other pieces, hence their eigenvalues, do not depend on t (a diagonal
+   entry does not change the pieces).
+
+So every eigenvalue of every block of S_t is one of S, except the four roots of the quartic at
+(c_k, C_k + t s) in blocks k and N - k; S's certificate proves that every eigenvalue of those blocks has
+modulus < 1/4 (bounded_curvature_spectrum, no eta there), and the blocks 0, 1, N - 1 that carry 1,
+1/2, the eigenvector and with it the characteristic map, Condition 5.a and the Jacobian route are S's.
+Hence (Section 5.1, and the decision rules of :mod:`certify.check.decisions`): **S_t is certified iff
+every root of the quartic at (c_k, C_k + t s) has modulus < 1/4**, i.e. iff lower < C_k + t s < upper
+for the admissible open C-interval at c_k of the Condition 4 threshold theorem
+(:func:`certify.condition4.c_interval`; certificate ``certificates/condition4/threshold.json``).
+Outside it a root has modulus >= 1/4 and bounded_curvature_spectrum fails (C1 is not affected while the
+roots stay below 1/2; not examined here).  Conditions 1-3 and the symmetry are unchanged: the mode has
+no nu = 0 part and is symmetric; Condition 4 (which "certified" does not need) moves at nu = k, N - k.
+
+Not yet: a family certificate that ``certify verify`` replays (the result is the producer's exact proof,
+not independently checked), modes of alpha or beta, several modes, general parameter boxes.
+"""
+
+import copy
+from dataclasses import dataclass, field as dc_field
+from fractions import Fraction
+
+import flint
+
+from .condition4 import admissible, c_interval
+from .conditions import symmetry_claim
+from .model.blocks import dependency_pieces, fourier_block, fourier_sums
+from .model.scheme import SchemeError, scheme_from_data
+from .spectrum import charpoly
+
+__all__ = ["FamilyError", "FamilyResult", "mode_scheme", "analyse", "format_results", "quartic"]
+
+
+class FamilyError(ValueError):
+    """A family that this module cannot analyse (one line, for the command line)."""
+
+
+def _t_expr(t):
+    t = Fraction(t)
+    return f"({t.numerator}/{t.denominator})"
+
+
+def mode_scheme(scheme, k, t):
+    """S_t: the scheme whose general rule has gamma_j + t cos(2 pi k (j - 1) / N) for every j."""
+    data = copy.deepcopy(scheme.data)
+    general = data.get("valence", {}).get("general")
+    gamma = general.get("gamma") if isinstance(general, dict) else None
+    if not isinstance(gamma, dict) or "default" not in gamma:
+        raise FamilyError(f"{scheme.name}: the mode family needs a general rule whose gamma has a default expression")
+    term = f"{_t_expr(t)}*cos(2*pi*{k}*(j-1)/N)"
+    general["gamma"] = {key: f"({value}) + " + (term if key == "default" else term.replace("(j-1)", f"({key}-1)"))
+                        for key, value in gamma.items()}
+    data["name"] = f"{scheme.name}-mode{k}"
+    try:
+        return scheme_from_data(data, f"{scheme.name} with the gamma mode k = {k}")
+    except SchemeError as exc:
+        raise FamilyError(str(exc)) from None
+
+
+def quartic(F, c, C):
+    """The quartic of (4.5), det(lambda I - K3) = lambda^4 - C lambda^3 + g lambda^2 + h lambda + 2^-16 with
+    g = -(3/2^10)(3c - 11), h = (128 C - 80 + 18 c - 2 c^2)/2^15: coefficients in F, lowest first."""
+    g = -Fraction(3, 2 ** 10) * (3 * c - 11)
+    h = (128 * C - 80 + 18 * c - 2 * c * c) * Fraction(1, 2 ** 15)
+    return [F(Fraction(1, 2 ** 16)), F.zero + h, F.zero + g, F.zero - C, F.one]
+
+
+@dataclass
+class FamilyResult:
+    """One valence: ``certified`` is the open t-interval (lo, hi) of the theorem intersected with the box,
+    or None; ``why`` says why not, when the theorem does not apply."""
+
+    N: int
+    k: int
+    box: tuple
+    why: str = ""
+    C: object = None                 # C_k of S (exact)
+    s: Fraction = None               # the change of C_k per unit of t
+    ends: dict = dc_field(default_factory=dict)    # side -> (condition, t value exact or Arb ball)
+    certified: tuple = None          # (lo, hi, lo_closed, hi_closed) within the box, or None
+
+    def line(self):
+        head = f"N={self.N} k={self.k}"
+        if self.why:
+            return f"{head}: not analysed ({self.why})"
+        ends = "; ".join(f"{side} end {_show(v)} ({cond}: {_MEANING[cond]})" for side, (cond, v) in self.ends.items())
+        if self.certified is None:
+            return f"{head}: certified for no t of the box [{self.box[0]}, {self.box[1]}] ({ends})"
+        lo, hi, lo_closed, hi_closed = self.certified
+        return (f"{head}: certified exactly for t in {'[' if lo_closed else '('}{_show(lo)}, {_show(hi)}"
+                f"{']' if hi_closed else ')'} of the box [{self.box[0]}, {self.box[1]}] ({ends})")
+
+
+_MEANING = {"a4": "a root lambda = 1/4", "a3": "a root lambda = 1/4", "a0": "a root lambda = -1/4",
+            "a1": "a root lambda = -1/4", "D3": "a complex pair on |lambda| = 1/4"}
+
+
+def _show(v):
+    """A Fraction or rational field element exactly; an irrational exact end as its value to 12 digits
+    with the field it is exact in; an Arb ball with its radius."""
+    if isinstance(v, Fraction):
+        return str(v)
+    if hasattr(v, "is_rational") and v.is_rational():
+        return str(v.to_fraction())
+    if hasattr(v, "to_acb"):
+        return f"{v.to_acb(128).real.mid().str(12, radius=False)} (exact in Q(zeta_{v.field.M}))"
+    return f"{v.mid().str(12, radius=False)} (+- {v.rad().str(2, radius=False)}, a root of D3)"
+
+
+def _block_difference(w0, w1, N, k):
+    """Step 2: {nu: (i, C0, s)} for nu = k, N - k, or raise FamilyError (the theorem does not apply)."""
+    out = {}
+    for nu in range(N):
+        b0, b1 = fourier_block(w0, nu), fourier_block(w1, nu)
+        diff = [(i, j) for i in range(b0.size()) for j in range(b0.size()) if b0.entry(i, j) != b1.entry(i, j)]
+        if nu not in (k, N - k):
+            if diff:
+                raise FamilyError(f"block {nu} changes with t (entries {diff[:3]})")
+            continue
+        if len(diff) != 1 or diff[0][0] != diff[0][1]:
+            raise FamilyError(f"block {nu} changes in entries {diff[:4]}, not in one diagonal entry")
+        i = diff[0][0]
+        out[nu] = (i, b0, b1)
+    return out
+
+
+def _check_piece(F, nu, N, i, b0, b1, C0):
+    """Step 3: the piece of index i has four indices and its characteristic polynomial is the quartic at
+    (c_nu, C0) in b0 and at (c_nu, C0 + s) in b1; returns s."""
+    piece = next(p for p in dependency_pieces(b0) if i in p)
+    if len(piece) != 4 or piece != next(p for p in dependency_pieces(b1) if i in p):
+        raise FamilyError(f"block {nu}: the moving entry ({i}, {i}) lies in a piece of {len(piece)} indices, not K3")
+    s = b1.entry(i, i) - b0.entry(i, i)
+    if b0.entry(i, i) != C0 or not s.is_rational() or s.to_fraction() <= 0:
+        raise FamilyError(f"block {nu}: the moving entry is not C_{nu} or moves by {s}")
+    c = F.cos_turns(Fraction(nu, N))
+    for b, C in ((b0, C0), (b1, C0 + s)):
+        sub = [[b.entry(r, q) for q in piece] for r in piece]
+        if charpoly(sub, F) != quartic(F, c, C):
+            raise FamilyError(f"block {nu}: the piece {piece} is not the quartic of (4.5) in C_{nu}")
+    return s.to_fraction(), c
+
+
+def _t_end(end, C0, s):
+    """(condition, t) of an end of the admissible C-interval: t = (C_end - C0) / s, exact, or an Arb ball
+    when the end is a root of D3."""
+    cond, value = end
+    if cond == "D3":
+        return cond, (value - C0.to_acb(128).real) / flint.arb(flint.fmpq(s.numerator, s.denominator))
+    return cond, (value - C0) * (1 / s)
+
+
+def _sign(x, y):
+    """The sign of x - y for exact numbers (Fractions, cyclotomic) or Arb balls; FamilyError if a ball does
+    not decide it."""
+    if isinstance(x, flint.arb) or isinstance(y, flint.arb):
+        d = _ball(x) - _ball(y)
+        if d > 0:
+            return 1
+        if d < 0:
+            return -1
+        raise FamilyError(f"an end of the t-interval is not separated from {_show(y)} at 128 bits")
+    d = x - y
+    return d.sign() if hasattr(d, "sign") else (d > 0) - (d < 0)
+
+
+def _ball(x):
+    if isinstance(x, flint.arb):
+        return x
+    if isinstance(x, Fraction):
+        return flint.arb(flint.fmpq(x.numerator, x.denominator))
+    return x.to_acb(128).real
+
+
+def _clip(ends, box):
+    """(lo, hi, lo_closed, hi_closed): the t of the box [a, b] between the ends: open at an end where a root
+    of modulus 1/4 is -1/4 or a complex pair (bounded_curvature_spectrum fails there), closed at an a4 end
+    (the root lambda = 1/4 is counted with eta, and the other roots are < 1/4: still certified); None if
+    empty."""
+    a, b = box
+    lo, hi = ends["lower"][1], ends["upper"][1]
+    at_hi = ends["upper"][0] == "a4"          # a simple root lambda = 1/4 there: it joins eta, still certified
+    lo_v, lo_closed = (lo, False) if _sign(lo, a) > 0 else (a, _sign(lo, a) < 0)
+    hi_v, hi_closed = (hi, at_hi) if _sign(hi, b) < 0 else (b, _sign(hi, b) > 0 or at_hi)
+    order = _sign(lo_v, hi_v)
+    if order > 0 or (order == 0 and not (lo_closed and hi_closed)):
+        return None
+    return lo_v, hi_v, lo_closed, hi_closed
+
+
+def analyse(scheme, k, box, N, max_depth=10):
+    """The :class:`FamilyResult` at valence N of the family S_t, t in the closed rational box (a, b)."""
+    from .api import certify_valence
+    box = (Fraction(box[0]), Fraction(box[1]))
+    out = FamilyResult(N, k, box)
+    if not 2 <= k or 2 * k >= N:
+        out.why = f"the theorem needs 2 <= k < N/2 (k = {k}, N = {N})"
+        return out
+    if N in scheme.explicit_valences() or not scheme.defines(N):
+        out.why = f"{scheme.name} has no general rule at N = {N}"
+        return out
+    base = certify_valence(scheme, N, max_depth)
+    if not base.certified:
+        out.why = f"{scheme.name} itself is not certified at N = {N}: {base.reason}"
+        return out
+    moved_scheme = mode_scheme(scheme, k, 1)
+    w0, w1 = scheme.weights(N), moved_scheme.weights(N)
+    if w0.field.M != w1.field.M:
+        raise FamilyError(f"the mode needs Q(zeta_{w1.field.M}), the scheme Q(zeta_{w0.field.M})")
+    if not symmetry_claim(w1).result:
+        raise FamilyError(f"the mode breaks the reflection symmetry of {scheme.name}'s rules")
+    F, C = w0.field, fourier_sums(w0, "gamma")
+    for nu, (i, b0, b1) in sorted(_block_difference(w0, w1, N, k).items()):
+        s, c = _check_piece(F, nu, N, i, b0, b1, C[nu])
+    if not admissible(c, C[k]):
+        out.why = f"C_{k} of {scheme.name} itself is on the boundary of the admissible region"
+        return out
+    out.C, out.s = C[k], s
+    interval = c_interval(c)
+    out.ends = {side: _t_end(interval[side], C[k], s) for side in ("lower", "upper")}
+    if {out.ends["lower"][0], out.ends["upper"][0]} & {"a1", "a3"}:
+        raise FamilyError(f"an end of the C-interval at c_{k} is the root of a1 or a3, which this module does not handle")
+    out.certified = _clip(out.ends, box)
+    return out
+
+
+def format_results(results):
+    return "\n".join(r.line() for r in results)

@@ -1,0 +1,111 @@
+"""Scheme families, first class (certify.family): one symmetric Fourier mode of the gammas.
+
+The theorem of certify/family.py is tested against ordinary certification: points inside the
+certified t-interval, taken as ordinary schemes, certify; points outside fail bounded_curvature_spectrum;
+at an a4 end (a root lambda = 1/4) the scheme still certifies.
+"""
+
+from fractions import Fraction as Fr
+
+import pytest
+
+from certify.api import certify_valence
+from certify.condition4 import admissible
+from certify.family import FamilyError, _ball, analyse, mode_scheme, quartic
+from certify.model.blocks import fourier_sums
+from certify.model.scheme import load_scheme
+from helpers import write_variant
+
+NR = load_scheme("novara-romani")
+
+
+def test_mode_scheme_adds_the_mode_to_every_gamma():
+    """gamma_j(t) - gamma_j = t cos(2 pi k (j - 1) / N) exactly, alpha and beta unchanged."""
+    N, k, t = 7, 2, Fr(1, 64)
+    w0, w1 = NR.weights(N), mode_scheme(NR, k, t).weights(N)
+    F = w0.field
+    for j in range(1, N + 1):
+        assert w1.values["gamma"][j - 1] - w0.values["gamma"][j - 1] == t * F.cos_turns(Fr(k * (j - 1), N))
+    assert w1.values["alpha"] == w0.values["alpha"] and w1.values["beta"] == w0.values["beta"]
+
+
+def test_quartic_is_the_threshold_module_s():
+    """quartic(F, c, C) is (4.5): at c = 1/2, C = 1/3 its coefficients are the exact ones."""
+    F = NR.weights(6).field
+    c, C = Fr(1, 2), Fr(1, 3)
+    got = quartic(F, F(c), F(C))
+    g, h = -Fr(3, 1024) * (3 * c - 11), (128 * C - 80 + 18 * c - 2 * c * c) / 2 ** 15
+    assert got == [F(Fr(1, 2 ** 16)), F(h), F(g), F(-C), F.one]
+
+
+def _inside(r):
+    """float approximations of the certified interval's ends (to place test points; they decide nothing)."""
+    return tuple(float(_ball(x).mid()) for x in r.certified[:2])
+
+
+@pytest.mark.parametrize("name,N,k", [("novara-romani", 7, 2), ("novara-romani", 12, 5), ("li-ma-bao", 7, 3),
+                                      ("deng-ma", 9, 2)])
+def test_inside_certifies_and_outside_fails_bounded_curvature(name, N, k):
+    """Rationals just inside both ends certify as ordinary schemes; just outside, bounded_curvature_spectrum
+    fails (a root of the quartic of modulus > 1/4), every other gating claim still holds."""
+    scheme = load_scheme(name)
+    r = analyse(scheme, k, (Fr(-1), Fr(1)), N)
+    lo, hi = _inside(r)
+    eps = Fr(1, 10 ** 6)
+    for t, ok in ((Fr(lo) + eps, True), (Fr(hi) - eps, True), (Fr(lo) - eps, False), (Fr(hi) + eps, False),
+                  (Fr(0), True)):
+        t = t.limit_denominator(10 ** 9)
+        res = certify_valence(mode_scheme(scheme, k, t), N)
+        assert res.certified is ok, (t, res.reason)
+        c = res.content["claims"]
+        results = {x["name"]: x["result"] for x in c}
+        assert results["c1_spectrum"] is True and results["regularity"] is True
+        assert results["bounded_curvature_spectrum"] is ok
+        C = fourier_sums(mode_scheme(scheme, k, t).weights(N), "gamma")[k]
+        assert admissible(C.field.cos_turns(Fr(k, N)), C) is ok
+
+
+def test_the_a4_end_is_certified_and_exact():
+    """Novara-Romani, N = 9, k = 3: c_3 = -1/2, the upper end is the rational 11/1920 (a4: a simple root
+    lambda = 1/4, counted with eta); at it the ordinary scheme certifies, just above it does not."""
+    r = analyse(NR, 3, (Fr(-1), Fr(1)), 9)
+    lo, hi, lo_closed, hi_closed = r.certified
+    assert r.ends["upper"][0] == "a4" and hi.to_fraction() == Fr(11, 1920) and hi_closed and not lo_closed
+    assert r.ends["lower"][0] == "D3"
+    assert certify_valence(mode_scheme(NR, 3, Fr(11, 1920)), 9).certified is True
+    above = certify_valence(mode_scheme(NR, 3, Fr(11, 1920) + Fr(1, 10 ** 9)), 9)
+    assert above.certified is False and "bounded_curvature_spectrum" in above.reason
+
+
+def test_box_clipping():
+    """The certified part of a box: clipped at the box's ends (closed) or the theorem's (open at D3, closed
+    at a4); empty when the box lies outside."""
+    r = analyse(NR, 3, (Fr(-1, 8), Fr(1, 8)), 9)
+    assert r.certified[0] == Fr(-1, 8) and r.certified[2] is True
+    assert r.certified[1].to_fraction() == Fr(11, 1920) and r.certified[3] is True
+    r = analyse(NR, 3, (Fr(-1, 100), Fr(1, 1000)), 9)
+    assert r.certified == (Fr(-1, 100), Fr(1, 1000), True, True)
+    assert analyse(NR, 3, (Fr(1, 10), Fr(1, 5)), 9).certified is None
+    assert "certified for no t" in analyse(NR, 3, (Fr(1, 10), Fr(1, 5)), 9).line()
+    assert analyse(NR, 3, (Fr(11, 1920), Fr(1, 5)), 9).certified[:2] == (Fr(11, 1920), Fr(11, 1920))
+
+
+@pytest.mark.parametrize("k,N,why", [(1, 7, "2 <= k < N/2"), (4, 8, "2 <= k < N/2"), (3, 5, "2 <= k < N/2"),
+                                     (2, 3, "2 <= k < N/2")])
+def test_where_the_theorem_does_not_apply(k, N, why):
+    r = analyse(NR, k, (Fr(0), Fr(1)), N)
+    assert r.certified is None and why in r.why and "not analysed" in r.line()
+
+
+def test_a_base_that_is_not_certified_is_said(tmp_path):
+    """A divergent variant (gamma_2 = +1) is not certified itself: the family is not analysed, and says why."""
+    path = write_variant(tmp_path, "novara-romani", [(r'"2" = "-9/256", "N" = "-9/256"', '"2" = "1", "N" = "1"')])
+    scheme = load_scheme(str(path))
+    r = analyse(scheme, 2, (Fr(0), Fr(1)), 7)
+    assert r.certified is None and "itself is not certified at N = 7" in r.why
+
+
+def test_a_scheme_without_a_default_gamma_is_refused():
+    regular = load_scheme("regular")
+    with pytest.raises(FamilyError, match="general rule whose gamma has a default"):
+        mode_scheme(regular, 2, Fr(1))
