@@ -195,3 +195,10 @@ def certificate_text(content, timings):
     run = {"date": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()),
            "seconds": {k: round(v, 4) for k, v in timings.items()}}
     return f'{{"certificate":{canonical},"content_sha256":"{text_hash(canonical)}","run":{canonical_json(run)}}}\n'
+
+
+def document_text(content):
+    """The text of a certificate file without a run block (the threshold and family certificates):
+    canonical content and its hash, no date, so byte-reproducible."""
+    canonical = canonical_json(content)
+    return f'{{"certificate":{canonical},"content_sha256":"{text_hash(canonical)}"}}\n'

@@ -605,6 +605,9 @@ def _dispatch(argv):
     if argv and argv[0] == "threshold":
         from .threshold_cli import threshold_main
         return threshold_main(argv[1:])
+    if argv and argv[0] == "family":
+        from .family_cli import family_main
+        return family_main(argv[1:])
     if argv and argv[0] == "frontier":
         from .frontier import frontier_main
         signal.signal(signal.SIGTERM, _terminate)

@@ -32,7 +32,6 @@ Not yet: a family certificate that ``certify verify`` replays (the result is the
 not independently checked), modes of alpha or beta, several modes, general parameter boxes.
 """
 
-import copy
 from dataclasses import dataclass, field as dc_field
 from fractions import Fraction
 
@@ -41,36 +40,24 @@ import flint
 from .condition4 import admissible, c_interval
 from .conditions import symmetry_claim
 from .model.blocks import dependency_pieces, fourier_block, fourier_sums
+from .model.family import KIND, ModeError, mode_definition
 from .model.scheme import SchemeError, scheme_from_data
 from .spectrum import charpoly
 
-__all__ = ["FamilyError", "FamilyResult", "mode_scheme", "analyse", "format_results", "quartic"]
+__all__ = ["FamilyError", "FamilyResult", "mode_scheme", "analyse", "format_results", "quartic", "segments",
+           "family_certificate", "SCHEMA", "DEFAULT_RESOLUTION"]
 
 
 class FamilyError(ValueError):
     """A family that this module cannot analyse (one line, for the command line)."""
 
 
-def _t_expr(t):
-    t = Fraction(t)
-    return f"({t.numerator}/{t.denominator})"
-
-
 def mode_scheme(scheme, k, t):
-    """S_t: the scheme whose general rule has gamma_j + t cos(2 pi k (j - 1) / N) for every j."""
-    data = copy.deepcopy(scheme.data)
-    general = data.get("valence", {}).get("general")
-    gamma = general.get("gamma") if isinstance(general, dict) else None
-    if not isinstance(gamma, dict) or "default" not in gamma:
-        raise FamilyError(f"{scheme.name}: the mode family needs a general rule whose gamma has a default expression")
-    term = f"{_t_expr(t)}*cos(2*pi*{k}*(j-1)/N)"
-    general["gamma"] = {key: f"({value}) + " + (term if key == "default" else term.replace("(j-1)", f"({key}-1)"))
-                        for key, value in gamma.items()}
-    data["name"] = f"{scheme.name}-mode{k}"
+    """S_t (:func:`certify.model.family.mode_definition`) as a scheme."""
     try:
-        return scheme_from_data(data, f"{scheme.name} with the gamma mode k = {k}")
-    except SchemeError as exc:
-        raise FamilyError(str(exc)) from None
+        return scheme_from_data(mode_definition(scheme.data, k, t), f"{scheme.name} with the gamma mode k = {k}")
+    except (ModeError, SchemeError) as exc:
+        raise FamilyError(f"{scheme.name}: {exc}") from None
 
 
 def quartic(F, c, C):
@@ -94,21 +81,33 @@ class FamilyResult:
     s: Fraction = None               # the change of C_k per unit of t
     ends: dict = dc_field(default_factory=dict)    # side -> (condition, t value exact or Arb ball)
     certified: tuple = None          # (lo, hi, lo_closed, hi_closed) within the box, or None
+    base: dict = dc_field(default=None, repr=False)     # the base scheme's valence certificate content
+    moved: dict = dc_field(default=None, repr=False)    # {"blocks", "entry", "piece", "s"}
+    c: object = dc_field(default=None, repr=False)      # cos(2 pi k / N), exact
 
     def line(self):
         head = f"N={self.N} k={self.k}"
         if self.why:
             return f"{head}: not analysed ({self.why})"
-        ends = "; ".join(f"{side} end {_show(v)} ({cond}: {_MEANING[cond]})" for side, (cond, v) in self.ends.items())
+        box = f"box [{self.box[0]}, {self.box[1]}]"
+        ends = "; ".join(f"{side} end {_show(v)}: {cond}, {_MEANING[cond]}" for side, (cond, v) in self.ends.items())
         if self.certified is None:
-            return f"{head}: certified for no t of the box [{self.box[0]}, {self.box[1]}] ({ends})"
+            return f"{head}: certified for no t of the {box} ({ends})"
         lo, hi, lo_closed, hi_closed = self.certified
-        return (f"{head}: certified exactly for t in {'[' if lo_closed else '('}{_show(lo)}, {_show(hi)}"
-                f"{']' if hi_closed else ')'} of the box [{self.box[0]}, {self.box[1]}] ({ends})")
+        return (f"{head}: certified for t in {'[' if lo_closed else '('}{_short(lo)}, {_short(hi)}"
+                f"{']' if hi_closed else ')'} of the {box}, not certified for the other t of the box ({ends})")
 
 
-_MEANING = {"a4": "a root lambda = 1/4", "a3": "a root lambda = 1/4", "a0": "a root lambda = -1/4",
-            "a1": "a root lambda = -1/4", "D3": "a complex pair on |lambda| = 1/4"}
+_MEANING = {"a4": "a root lambda = 1/4 (still certified at the end)",
+            "a0": "a root lambda = -1/4 (not certified at the end)",
+            "D3": "a complex pair on |lambda| = 1/4 (not certified at the end)"}
+
+
+def _short(v):
+    """12 significant digits of an irrational end, exactly a rational one."""
+    if isinstance(v, Fraction) or (hasattr(v, "is_rational") and v.is_rational()):
+        return _show(v)
+    return _ball(v).mid().str(12, radius=False)
 
 
 def _show(v):
@@ -119,8 +118,8 @@ def _show(v):
     if hasattr(v, "is_rational") and v.is_rational():
         return str(v.to_fraction())
     if hasattr(v, "to_acb"):
-        return f"{v.to_acb(128).real.mid().str(12, radius=False)} (exact in Q(zeta_{v.field.M}))"
-    return f"{v.mid().str(12, radius=False)} (+- {v.rad().str(2, radius=False)}, a root of D3)"
+        return f"{v.to_acb(128).real.mid().str(12, radius=False)} (exact, in Q(zeta_{v.field.M}))"
+    return f"{v.mid().str(12, radius=False)} (+- {v.rad().str(2, radius=False)})"
 
 
 def _block_difference(w0, w1, N, k):
@@ -154,7 +153,7 @@ def _check_piece(F, nu, N, i, b0, b1, C0):
         sub = [[b.entry(r, q) for q in piece] for r in piece]
         if charpoly(sub, F) != quartic(F, c, C):
             raise FamilyError(f"block {nu}: the piece {piece} is not the quartic of (4.5) in C_{nu}")
-    return s.to_fraction(), c
+    return s.to_fraction(), c, piece
 
 
 def _t_end(end, C0, s):
@@ -227,7 +226,9 @@ def analyse(scheme, k, box, N, max_depth=10):
         raise FamilyError(f"the mode breaks the reflection symmetry of {scheme.name}'s rules")
     F, C = w0.field, fourier_sums(w0, "gamma")
     for nu, (i, b0, b1) in sorted(_block_difference(w0, w1, N, k).items()):
-        s, c = _check_piece(F, nu, N, i, b0, b1, C[nu])
+        s, c, piece = _check_piece(F, nu, N, i, b0, b1, C[nu])
+    out.base, out.c = base.content, c
+    out.moved = {"blocks": [k, N - k], "entry": i, "piece": piece, "s": s}
     if not admissible(c, C[k]):
         out.why = f"C_{k} of {scheme.name} itself is on the boundary of the admissible region"
         return out
@@ -242,3 +243,76 @@ def analyse(scheme, k, box, N, max_depth=10):
 
 def format_results(results):
     return "\n".join(r.line() for r in results)
+
+
+# ------------------------------------------------------------------ the family certificate (certify-family/1)
+
+SCHEMA = "certify-family/1"
+DEFAULT_RESOLUTION = Fraction(1, 2 ** 20)
+
+
+def _grid(x, step, up):
+    """A grid point m * step near x (rounded up or down from x, or from the float nearest x when x is not
+    a Fraction): a starting guess only, which :func:`_boundary_points` corrects by exact decisions."""
+    v = x if isinstance(x, Fraction) else Fraction(float(_ball(x).mid()))
+    m = v / step
+    return (-(-m.numerator // m.denominator) if up else m.numerator // m.denominator) * step
+
+
+def _boundary_points(r, step):
+    """(y_lo, x_lo, x_hi, y_hi): rationals on the grid ``step`` with x_lo, x_hi admissible and y_lo, y_hi not
+    (decided exactly), y_lo < x_lo <= x_hi < y_hi, x_lo - y_lo = y_hi - x_hi = step."""
+    def ok(t):
+        return admissible(r.c, r.C + r.s * t)
+    x_lo = _grid(r.ends["lower"][1], step, True)
+    while not ok(x_lo):
+        x_lo += step
+    while ok(x_lo - step):
+        x_lo -= step
+    x_hi = _grid(r.ends["upper"][1], step, False)
+    while not ok(x_hi):
+        x_hi -= step
+    while ok(x_hi + step):
+        x_hi += step
+    return x_lo - step, x_lo, x_hi, x_hi + step
+
+
+def segments(r, step=DEFAULT_RESOLUTION):
+    """The box as consecutive closed segments [p, q] with a verdict: "certified" (S_t certified for every t
+    of the segment), "fails" (bounded_curvature_spectrum fails for every t), "undecided" (at most ``step``
+    wide, around an end of the theorem's interval).  A failing segment names a ``witness``: an admissible t
+    on the other side of the gap (the admissible t form an interval, so every t of the segment is not)."""
+    y_lo, x_lo, x_hi, y_hi = _boundary_points(r, step)
+    a, b = r.box
+    cuts = sorted({a, b} | {p for p in (y_lo, x_lo, x_hi, y_hi) if a < p < b})
+
+    def verdict(m):
+        if m <= y_lo or m >= y_hi:
+            return "fails"
+        return "certified" if x_lo <= m <= x_hi else "undecided"
+    out = []
+    for p, q in zip(cuts, cuts[1:]) if len(cuts) > 1 else [(a, a)]:
+        v = verdict((p + q) / 2)
+        if out and out[-1]["verdict"] == v:
+            out[-1]["to"] = q
+        else:
+            out.append({"from": p, "to": q, "verdict": v})
+    for seg in out:
+        if seg["verdict"] == "fails":
+            seg["witness"] = x_lo if seg["to"] <= y_lo else x_hi
+    return out
+
+
+def family_certificate(r, step=DEFAULT_RESOLUTION):
+    """The content of the family certificate of an analysed :class:`FamilyResult` (r.why empty)."""
+    from . import __version__
+    segs = segments(r, step)
+    return {
+        "schema": SCHEMA, "tool": {"name": "certify", "version": __version__},
+        "family": {"kind": KIND, "mode": r.k, "box": [str(r.box[0]), str(r.box[1])], "resolution": str(step)},
+        "N": r.N, "base": r.base,
+        "moved": {"blocks": r.moved["blocks"], "entry": r.moved["entry"], "piece": r.moved["piece"],
+                  "s": str(r.moved["s"])},
+        "segments": [{**{k: str(v) for k, v in seg.items() if k != "verdict"}, "verdict": seg["verdict"]}
+                     for seg in segs],
+    }

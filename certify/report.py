@@ -74,13 +74,15 @@ class InputError(ValueError):
 
 
 def certificate_files(path):
-    """The certificate files at path: the file itself, or every NXXX.json below a folder (sorted).
+    """The certificate files at path: the file itself, or every NXXX.json below a folder (sorted), but
+    not the family certificates (``families/<name>/NXXX.json``, :mod:`certify.family`).
 
     Raises InputError for a missing path or a folder without certificates.
     """
     path = Path(path)
     if path.is_dir():
-        files = sorted(p for p in path.rglob("N*.json") if _CERTIFICATE_NAME.fullmatch(p.name) and p.is_file())
+        files = sorted(p for p in path.rglob("N*.json") if _CERTIFICATE_NAME.fullmatch(p.name) and p.is_file()
+                       and p.parent.parent.name != "families")          # family certificates: certify verify
         if not files:
             raise InputError(f"{path}: no certificate files (NXXX.json) in this folder")
         return files

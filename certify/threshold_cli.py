@@ -41,9 +41,8 @@ def add_parser(subparsers):
 
 def threshold_text(content):
     """The certificate file's text: canonical content and its hash (no date: byte-reproducible)."""
-    from .model.canonical import canonical_json, text_hash
-    canonical = canonical_json(content)
-    return f'{{"certificate":{canonical},"content_sha256":"{text_hash(canonical)}"}}\n'
+    from .certificate import document_text
+    return document_text(content)
 
 
 def _verify_file(path, out):

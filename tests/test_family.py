@@ -5,6 +5,7 @@ certified t-interval, taken as ordinary schemes, certify; points outside fail bo
 at an a4 end (a root lambda = 1/4) the scheme still certifies.
 """
 
+import json
 from fractions import Fraction as Fr
 
 import pytest
@@ -109,3 +110,29 @@ def test_a_scheme_without_a_default_gamma_is_refused():
     regular = load_scheme("regular")
     with pytest.raises(FamilyError, match="general rule whose gamma has a default"):
         mode_scheme(regular, 2, Fr(1))
+
+
+def _run(*args):
+    import subprocess
+    import sys
+    return subprocess.run([sys.executable, "-m", "certify.cli", "family", *args], capture_output=True, text=True)
+
+
+def test_family_command_line():
+    """One line per valence, exit 0 when every valence is analysed, 1 when one is not (its reason printed),
+    2 with a one-line error for bad input."""
+    r = _run("--scheme", "novara-romani", "--mode", "3", "--t=-1/100..1/1000", "--N", "9")
+    assert r.returncode == 0, r.stderr
+    assert r.stdout.strip() == ("N=9 k=3: certified for t in [-1/100, 1/1000] of the box [-1/100, 1/1000], not "
+                                "certified for the other t of the box (lower end -0.151563855692 (+- 6.2e-17): D3, "
+                                "a complex pair on |lambda| = 1/4 (not certified at the end); upper end 11/1920: a4, "
+                                "a root lambda = 1/4 (still certified at the end))")
+    r = _run("--scheme", "novara-romani", "--mode", "3", "--t=0..1", "--N", "6,9", "--json")
+    lines = [json.loads(x) for x in r.stdout.splitlines()]
+    assert r.returncode == 1 and lines[0]["why"].startswith("the theorem needs 2 <= k < N/2")
+    assert lines[1]["certified"] == {"lo": "0", "hi": "11/1920", "lo_closed": True, "hi_closed": True}
+    for bad in (["--t=x"], ["--t=1..0"], ["--t=0..1/0"]):
+        r = _run("--scheme", "novara-romani", "--mode", "2", "--N", "7", *bad)
+        assert r.returncode == 2 and r.stderr.count("\n") == 1 and r.stderr.startswith("certify: error: --t:")
+    r = _run("--scheme", "regular", "--mode", "2", "--N", "7", "--t=0..1")
+    assert r.returncode == 1 and "no general rule" in r.stdout

@@ -577,6 +577,9 @@ def _charpoly(A, F):
     return [e[n - j] if (n - j) % 2 == 0 else -e[n - j] for j in range(n + 1)]
 
 
+charpoly_exact = _charpoly     # det(x I - A) exactly, for the other replays (certify.check.replay_family)
+
+
 def _deflate(p, v):
     """(m, p / (x - v)^m) with m the exact multiplicity of the root v of p."""
     m = 0

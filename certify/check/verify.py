@@ -140,19 +140,29 @@ def replay_condition4(r, claim):
     return all(v == "holds" for v in per_nu.values())
 
 
-def replay_symmetry(r, claim):
-    """Mirror pairs of docs/reading-notes.md section 1, exactly."""
-    N, ok = r.N, True
+def symmetric(weights, N):
+    """The mirror pairs of docs/reading-notes.md section 1 are equal, exactly (weights at valence N)."""
+    ok = True
     for family, shift in (("alpha", 2), ("beta", 3), ("gamma", 2)):
-        vals = r.weights.values[family]
+        vals = weights.values[family]
         for j in range(1, N + 1):
             jm = (shift - j - 1) % N + 1
             ok = ok and vals[j - 1] == vals[jm - 1]
     return ok
 
 
+def real(weights):
+    """Every weight is real, exactly."""
+    return all(w == w.conj() for fam in ("alpha", "beta", "gamma") for w in weights.values[fam])
+
+
+def replay_symmetry(r, claim):
+    """Mirror pairs of docs/reading-notes.md section 1, exactly (:func:`symmetric`)."""
+    return symmetric(r.weights, r.N)
+
+
 def replay_real(r, claim):
-    return all(w == w.conj() for fam in ("alpha", "beta", "gamma") for w in r.weights.values[fam])
+    return real(r.weights)
 
 
 def replay_regularity(r, claim):
@@ -392,6 +402,8 @@ def _verify_one(task):
     path, schemes_dir, verbose, scheme_file, strict = task
     if Path(path).name == THRESHOLD_FILE:
         return _verify_threshold_one(path)
+    if Path(path).parent.parent.name == FAMILIES_DIR:
+        return _verify_family_one(path)
     lines = []
     res, why = try_verify(path, schemes_dir, lines.append if verbose else None, scheme_file, strict)
     if res is None:
@@ -409,6 +421,19 @@ def _verify_threshold_one(path):
     return True, [f"OK   condition4 threshold {path}: {res.line().removeprefix('OK ')}"]
 
 
+def _verify_family_one(path):
+    """(ok, [line]) for a family certificate (<dir>/families/<name>/NXXX.json), fail closed."""
+    from .replay_family import verify_family_file
+    res, why = _fail_closed(verify_family_file, path)
+    if res is None:
+        return False, [f"FAIL family {_who(path)}{path}: {why}"]
+    expect_name = Path(path).parent.name
+    if expect_name != f"{res.name}-mode{res.k}" or Path(path).name != f"N{res.N:03d}.json":
+        return False, [f"FAIL family {_who(path)}{path}: the file is not where the family {res.name}-mode{res.k} "
+                       f"N={res.N} belongs ({FAMILIES_DIR}/{res.name}-mode{res.k}/N{res.N:03d}.json)"]
+    return True, [f"OK   {res.line().removeprefix('OK ')} {path}"]
+
+
 def _who(path):
     """'scheme N=n ' as far as the file name and folder tell (for FAIL lines)."""
     p = Path(path)
@@ -424,6 +449,7 @@ def _size(path):
 
 
 THRESHOLD_FILE = "threshold.json"   # the Condition 4.a threshold certificate (certify.check.replay_threshold)
+FAMILIES_DIR = "families"           # <dir>/families/<scheme>-mode<k>/NXXX.json: family certificates (replay_family)
 
 
 def collect(paths):

@@ -1,0 +1,231 @@
+"""Replay of a family certificate (schema ``certify-family/1``, :mod:`certify.family`): the family S_t of a
+scheme S whose gammas move along one symmetric Fourier mode k, gamma_j + t cos(2 pi k (j - 1) / N)
+(:func:`certify.model.family.mode_definition`), at one valence N, on a box [a, b] of t.
+
+What is replayed, and why it proves the recorded verdicts (docs/families.md):
+
+1. the embedded valence certificate of S at N replays (:func:`certify.check.verify.verify_content`) and
+   says certified;
+2. S_1 is real and reflection-symmetric, in the field of S (so is every S_t: its weights are affine in t);
+3. every Fourier block of S_1 other than k, N - k equals S's entry by entry; blocks k and N - k differ in
+   the recorded diagonal entry (i, i) only, by the recorded rational s > 0 (blocks are linear in the
+   weights, so block_nu(S_t) = block_nu(S) + t (block_nu(S_1) - block_nu(S)) for every t);
+4. the recorded piece (4 indices, i among them) is a strongly connected piece of both blocks, and its
+   characteristic polynomial is the quartic of (4.5) at c = cos(2 pi k / N) and C = C0 (the entry of S)
+   and C0 + s; both are affine in t, so at every t the piece's eigenvalues are the quartic's roots at
+   C0 + t s, and no other eigenvalue of any block depends on t; a4(c, C0) != 0 (K3 of S has no root 1/4,
+   so S's eigenvalues 1/4 all lie outside the piece);
+5. at fixed c the six Routh-Hurwitz conditions of the threshold theorem (a0..a4 linear in C, D3 quadratic
+   with a negative C^2 coefficient at c) are positive on an interval of C: "admissible" (every root of
+   modulus < 1/4) is an interval of t;
+6. each recorded segment of the box, consecutive from a to b: "certified" is admissible at both ends (so
+   on the segment: S_t is S with four eigenvalues replaced by roots of modulus < 1/4, certified by the same
+   claims); "fails" has a recorded admissible witness outside it, is not admissible at its end nearest the
+   witness (so nowhere on it) and has a4 of one strict sign on it (no root is exactly 1/4), so a root of
+   modulus >= 1/4 that is not 1/4 exists and bounded_curvature_spectrum fails; "undecided" is at most the
+   recorded resolution wide and claims nothing.
+"""
+
+from fractions import Fraction
+
+from ..model.blocks import dependency_pieces, fourier_block
+from ..model.family import KIND, ModeError, mode_definition
+from ..model.scheme import SchemeError, scheme_from_data
+from .decode import array, integer, mapping, rational, string
+from .envelope import read_document
+from .errors import CheckFailure, expect
+from .intervals import real_interval
+from .replay_spectrum import charpoly_exact
+from .replay_threshold import hurwitz_cC
+
+__all__ = ["SCHEMA", "FamilyCheck", "verify_family_content", "verify_family_file"]
+
+SCHEMA = "certify-family/1"
+KEYS = ("schema", "tool", "family", "N", "base", "moved", "segments")
+VERDICTS = ("certified", "fails", "undecided")
+MAX_SEGMENTS = 16
+MAX_RATIONAL = 200            # characters of a recorded rational t
+
+
+class FamilyCheck:
+    """A family certificate that replays: scheme, mode, N and the verified segments."""
+
+    def __init__(self, name, k, N, segments):
+        self.name, self.k, self.N, self.segments = name, k, N, segments
+
+    def line(self):
+        parts = ", ".join(f"{v} [{p}, {q}]" for p, q, v in self.segments)
+        return f"OK family {self.name} gamma mode k={self.k} N={self.N}: {parts}"
+
+
+def _keys(obj, keys, what):
+    mapping(obj, what, keys)
+    extra = sorted(set(obj) - set(keys))
+    expect(not extra, f"{what}: unknown field(s) {[str(x)[:30] for x in extra[:4]]}")
+
+
+def _t(x, what):
+    string(x, what, max_len=MAX_RATIONAL)
+    return rational(x, what)
+
+
+def _header(content):
+    """Steps 0: the record's shape; returns (k, (a, b), resolution, N)."""
+    _keys(content, KEYS, "content")
+    expect(content["schema"] == SCHEMA, f"unknown schema {str(content['schema'])[:60]!r} (expected {SCHEMA})")
+    from .verify import MAX_N, TOOL_VERSIONS
+    tool = mapping(content["tool"], "tool", ("name", "version"))
+    expect(tool["name"] == "certify" and isinstance(tool["version"], str)
+           and TOOL_VERSIONS.fullmatch(tool["version"]) is not None, "tool: not a certify version this checker reads")
+    family = content["family"]
+    _keys(family, ("kind", "mode", "box", "resolution"), "family")
+    expect(family["kind"] == KIND, f"family: kind {str(family['kind'])[:30]!r} is not {KIND}")
+    N = integer(content["N"], "N", 5, MAX_N)
+    k = integer(family["mode"], "family: mode", 2, N)
+    expect(2 * k < N, f"family: mode k = {k} is not below N/2 = {Fraction(N, 2)}")
+    box = array(family["box"], "family: box", length=2)
+    a, b = _t(box[0], "family: box (lower)"), _t(box[1], "family: box (upper)")
+    expect(a <= b, f"family: box [{a}, {b}] is empty")
+    resolution = _t(family["resolution"], "family: resolution")
+    expect(resolution > 0, "family: resolution must be > 0")
+    return k, (a, b), resolution, N
+
+
+def _schemes(content, N, k):
+    """Steps 1-2: the base certificate replays and is certified; S and S_1 (their weights at N)."""
+    from .verify import real, symmetric, verify_content
+    base = content["base"]
+    expect(isinstance(base, dict) and base.get("N") == N, "base: not a valence certificate of N")
+    try:
+        scheme, summary = verify_content(base)
+    except CheckFailure as exc:
+        raise CheckFailure(f"base certificate: {exc}") from None
+    expect(summary.get("certified") is True, f"base: {scheme.name} is not certified at N = {N}")
+    try:
+        moved = scheme_from_data(mode_definition(scheme.data, k, 1), "the family at t = 1")
+        w0, w1 = scheme.weights(N), moved.weights(N)
+    except (ModeError, SchemeError) as exc:
+        raise CheckFailure(f"family: {exc}") from None
+    expect(w0.field.M == w1.field.M, "family: the mode leaves the field of the scheme")
+    expect(real(w1) and symmetric(w1, N), "family: S_1 is not real and reflection-symmetric")
+    return scheme, w0, w1
+
+
+def _moved_entry(content, w0, w1, N, k):
+    """Step 3: the recorded entry, piece and s; only that entry of blocks k, N - k moves, by s."""
+    moved = content["moved"]
+    _keys(moved, ("blocks", "entry", "piece", "s"), "moved")
+    expect(moved["blocks"] == [k, N - k], f"moved: blocks must be [{k}, {N - k}]")
+    i = integer(moved["entry"], "moved: entry", 0, 42)
+    piece = array(moved["piece"], "moved: piece", length=4)
+    for n, x in enumerate(piece):
+        integer(x, f"moved: piece index {n}", 0, 42)
+    s = _t(moved["s"], "moved: s")
+    expect(s > 0, "moved: s must be > 0")
+    for nu in range(N):
+        b0, b1 = fourier_block(w0, nu), fourier_block(w1, nu)
+        for r in range(43):
+            for q in range(43):
+                if (nu in (k, N - k) and r == q == i):
+                    expect(b1.entry(r, q) - b0.entry(r, q) == s, f"block {nu}: entry ({i}, {i}) does not move by s")
+                else:
+                    expect(b1.entry(r, q) == b0.entry(r, q), f"block {nu}: entry ({r}, {q}) moves with t")
+    return i, piece, s
+
+
+def _quartic(F, c, C):
+    """(4.5): lambda^4 - C lambda^3 + g lambda^2 + h lambda + 2^-16, g = -(3/2^10)(3c - 11),
+    h = (128 C - 80 + 18 c - 2 c^2)/2^15; lowest degree first."""
+    g = (3 * c - 11) * Fraction(-3, 2 ** 10)
+    h = (128 * C - 80 + 18 * c - 2 * c * c) * Fraction(1, 2 ** 15)
+    return [F.one * Fraction(1, 2 ** 16), h, g, -C, F.one]
+
+
+def _piece(w0, w1, N, k, i, piece):
+    """Step 4: the piece is K3, the quartic of (4.5) at C0 and C0 + s; returns (c, C0)."""
+    F = w0.field
+    c = F.cos_turns(Fraction(k, N))
+    b0, b1 = fourier_block(w0, k), fourier_block(w1, k)
+    C0 = b0.entry(i, i)
+    expect(C0 == C0.conj(), "moved: the entry is not real")
+    expect(i in piece, "moved: the piece does not hold the moving entry")
+    for b, C in ((b0, C0), (b1, b1.entry(i, i))):
+        expect(sorted(piece) in dependency_pieces(b), f"moved: {piece} is not a piece of block {k}")
+        sub = [[b.entry(r, q) for q in sorted(piece)] for r in sorted(piece)]
+        expect(charpoly_exact(sub, F) == _quartic(F, c, C), f"moved: the piece of block {k} is not the quartic (4.5)")
+    return c, C0
+
+
+def _value(P, c, C):
+    """A bivariate rational polynomial {(i, j): v} at (c, C), exactly."""
+    total = c * 0
+    for (i, j), v in P.items():
+        total = total + c ** i * C ** j * v
+    return total
+
+
+def _sign(x, what):
+    if x.is_zero():
+        return 0
+    lo, hi = real_interval(x)
+    expect(lo > 0 or hi < 0, f"{what}: sign undecided by intervals")
+    return 1 if lo > 0 else -1
+
+
+def _convex(conds, c):
+    """Step 5: a0..a4 are at most linear in C and D3's C^2 coefficient at c is negative."""
+    for name, P in conds.items():
+        degree = max((j for _, j in P), default=0)
+        expect(degree <= (2 if name == "D3" else 1), f"condition {name} has degree {degree} in C")
+    lead = {(i, 0): v for (i, j), v in conds["D3"].items() if j == 2}
+    expect(_sign(_value(lead, c, c * 0), "D3's C^2 coefficient") < 0, "D3's C^2 coefficient is not negative")
+
+
+def _admissible(conds, c, C0, s, t):
+    return all(_sign(_value(P, c, C0 + s * t), f"condition {name} at t = {t}") > 0 for name, P in conds.items())
+
+
+def _segments(content, box, resolution, conds, c, C0, s):
+    """Step 6: the recorded segments, consecutive from a to b, each verdict proven; returns them."""
+    a, b = box
+    recs = array(content["segments"], "segments", max_len=MAX_SEGMENTS)
+    expect(len(recs) > 0, "segments: none recorded")
+    out, at = [], a
+    for n, seg in enumerate(recs):
+        what = f"segment {n}"
+        verdict = string(mapping(seg, what, ("from", "to", "verdict"))["verdict"], f"{what} verdict", VERDICTS)
+        _keys(seg, ("from", "to", "verdict") + (("witness",) if verdict == "fails" else ()), what)
+        p, q = _t(seg["from"], f"{what} from"), _t(seg["to"], f"{what} to")
+        expect(p == at and p <= q, f"{what}: [{p}, {q}] does not continue the segments at {at}")
+        if verdict == "certified":
+            expect(_admissible(conds, c, C0, s, p) and _admissible(conds, c, C0, s, q), f"{what}: not admissible at an end")
+        elif verdict == "fails":
+            w = _t(seg["witness"], f"{what} witness")
+            expect(not p <= w <= q and _admissible(conds, c, C0, s, w), f"{what}: the witness is not an admissible t outside")
+            near = q if w > q else p
+            expect(not _admissible(conds, c, C0, s, near), f"{what}: admissible at its end {near}")
+            signs = {_sign(_value(conds["a4"], c, C0 + s * x), f"{what}: a4") for x in (p, q)}
+            expect(signs in ({1}, {-1}), f"{what}: a4 vanishes on the segment (a root lambda = 1/4)")
+        else:
+            expect(q - p <= resolution, f"{what}: undecided over more than the resolution {resolution}")
+        out.append((p, q, verdict))
+        at = q
+    expect(at == b, f"segments: they end at {at}, not at the box's end {b}")
+    return out
+
+
+def verify_family_content(content):
+    """Replay a family certificate's content; returns a :class:`FamilyCheck` or raises CheckFailure."""
+    k, box, resolution, N = _header(content)
+    scheme, w0, w1 = _schemes(content, N, k)
+    i, piece, s = _moved_entry(content, w0, w1, N, k)
+    c, C0 = _piece(w0, w1, N, k, i, piece)
+    conds = hurwitz_cC()
+    expect(_sign(_value(conds["a4"], c, C0), "a4 of the scheme") != 0, "moved: K3 of the scheme has the root 1/4")
+    _convex(conds, c)
+    return FamilyCheck(scheme.name, k, N, _segments(content, box, resolution, conds, c, C0, s))
+
+
+def verify_family_file(path):
+    """Read a family certificate (:func:`certify.check.envelope.read_document`) and replay it."""
+    return verify_family_content(read_document(path, SCHEMA)["certificate"])

@@ -1,0 +1,137 @@
+"""``certify family --scheme NAME --mode K --t A..B --N LIST``: the first family class (certify.family).
+
+Per valence, one line: the exact t-interval of the box on which S_t (every gamma_j plus
+t cos(2 pi k (j - 1) / N)) stays certified, with the nature of each end, or why the theorem does not apply.
+With ``--out DIR`` each analysed valence is also written as a family certificate,
+``DIR/families/<scheme>-mode<k>/NXXX.json`` (schema ``certify-family/1``: the box as consecutive segments
+"certified", "fails" and "undecided" (at most ``--resolution`` wide), with the scheme's own valence
+certificate embedded), replayed by the checker (:mod:`certify.check.replay_family`) before it is written;
+``certify verify DIR`` replays them again.  Exit status 0 (every valence analysed), 1 (some valence not
+analysed: the reason is printed; or a fresh certificate that does not replay), 2 bad input.
+"""
+
+import argparse
+import json
+import sys
+from fractions import Fraction
+
+from .family import DEFAULT_RESOLUTION, FamilyError, _show, analyse, family_certificate
+
+__all__ = ["family_main", "parse_box"]
+
+DESCRIPTION = ("For the family S_t of a scheme whose gammas move along one symmetric Fourier mode k "
+               "(gamma_j + t cos(2 pi k (j - 1) / N)), prove per valence the exact t-interval of the box on which S_t "
+               "stays certified (convergence, C1, bounded-curvature spectrum): only blocks k and N - k move, in one "
+               "entry of the piece K3 of (4.5), so the answer is the admissible C-interval of the Condition 4 "
+               "threshold theorem.")
+
+
+class UsageError(ValueError):
+    pass
+
+
+def parse_box(text):
+    """'a..b' with rationals a <= b ('-1/8..1/64') -> (Fraction(a), Fraction(b))."""
+    parts = text.split("..")
+    try:
+        if len(parts) != 2:
+            raise ValueError
+        a, b = (Fraction(p.strip()) for p in parts)
+    except (ValueError, ZeroDivisionError):
+        raise UsageError(f"--t: cannot read {text[:40]!r} (use a..b with rationals, e.g. -1/8..1/64)") from None
+    if a > b:
+        raise UsageError(f"--t: empty box {text[:40]!r} ({a} > {b})")
+    if max(len(str(a)), len(str(b))) > 60:
+        raise UsageError("--t: an end of more than 60 characters")
+    return a, b
+
+
+def _parser():
+    p = argparse.ArgumentParser(prog="certify family", description=DESCRIPTION)
+    p.add_argument("--scheme", required=True, help="a scheme name or file (its general rule's gamma is moved)")
+    p.add_argument("--mode", required=True, type=int, help="the Fourier mode k (2 <= k < N/2)")
+    p.add_argument("--t", required=True, help="the parameter box a..b (rationals)")
+    p.add_argument("--N", required=True, help="valences: a..b, a,b,c or a mix")
+    p.add_argument("--max-depth", type=int, default=10, help="Condition 5.a's depth cap for the base scheme")
+    p.add_argument("--json", action="store_true", help="one JSON object per valence instead of text")
+    p.add_argument("--out", default=None, metavar="DIR",
+                   help="write family certificates to DIR/families/<scheme>-mode<k>/NXXX.json (replayed first)")
+    p.add_argument("--resolution", default=str(DEFAULT_RESOLUTION),
+                   help=f"the widest undecided segment of a certificate, a rational (default {DEFAULT_RESOLUTION})")
+    return p
+
+
+def _resolution(text):
+    try:
+        r = Fraction(text)
+    except (ValueError, ZeroDivisionError):
+        raise UsageError(f"--resolution: cannot read {text[:40]!r}") from None
+    if not 0 < r <= 1 or len(str(r)) > 40:
+        raise UsageError("--resolution: use a rational in (0, 1] of at most 40 characters")
+    return r
+
+
+def _write(results, out_dir, resolution, out):
+    """Each analysed valence's certificate, replayed by the checker, then written atomically."""
+    from pathlib import Path
+    from .certificate import document_text, write_atomic_text
+    from .check.errors import CheckFailure
+    from .check.replay_family import verify_family_content
+    bad = 0
+    for r in results:
+        if r.why:
+            continue
+        content = family_certificate(r, resolution)
+        try:
+            checked = verify_family_content(json.loads(json.dumps(content)))
+        except CheckFailure as exc:                 # a producer bug: never written
+            print(f"FAIL (fresh family certificate N={r.N}): {exc}", file=out)
+            bad += 1
+            continue
+        path = Path(out_dir) / "families" / f"{checked.name}-mode{checked.k}" / f"N{r.N:03d}.json"
+        path.parent.mkdir(parents=True, exist_ok=True)
+        write_atomic_text(path, document_text(content))
+        print(f"{checked.line()} [written to {path}]", file=out)
+    return bad
+
+
+def _json(r):
+    out = {"N": r.N, "k": r.k, "box": [str(r.box[0]), str(r.box[1])], "why": r.why}
+    if not r.why:
+        out["ends"] = {side: {"condition": cond, "t": _show(v)} for side, (cond, v) in r.ends.items()}
+        out["certified"] = None if r.certified is None else {
+            "lo": _show(r.certified[0]), "hi": _show(r.certified[1]), "lo_closed": r.certified[2],
+            "hi_closed": r.certified[3]}
+    return out
+
+
+def family_main(argv, out=None):
+    from .cli import parse_valences
+    from .model.scheme import SchemeError, load_scheme
+    out = sys.stdout if out is None else out
+    args = _parser().parse_args(argv)
+    try:
+        box = parse_box(args.t)
+        valences = parse_valences(args.N)
+        if not 0 <= args.max_depth <= 30:
+            raise UsageError("--max-depth: use 0..30")
+        resolution = _resolution(args.resolution)
+        scheme = load_scheme(args.scheme)
+        results = [analyse(scheme, args.mode, box, N, args.max_depth) for N in valences]
+    except (UsageError, FamilyError, SchemeError, ValueError) as exc:
+        print(f"certify: error: {exc}", file=sys.stderr)
+        return 2
+    for r in results:
+        print(json.dumps(_json(r)) if args.json else r.line(), file=out)
+    bad = 0
+    if args.out is not None:
+        try:
+            bad = _write(results, args.out, resolution, out)
+        except OSError as exc:
+            print(f"certify: error: {exc.filename or args.out}: {exc.strerror or exc}", file=sys.stderr)
+            return 2
+    return 1 if bad or any(r.why for r in results) else 0
+
+
+if __name__ == "__main__":
+    sys.exit(family_main(sys.argv[1:]))
