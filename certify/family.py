@@ -316,3 +316,31 @@ def family_certificate(r, step=DEFAULT_RESOLUTION):
         "segments": [{**{k: str(v) for k, v in seg.items() if k != "verdict"}, "verdict": seg["verdict"]}
                      for seg in segs],
     }
+
+
+def approx_draw_family(results, out, fmt="png"):
+    """approx_: the certified t-interval per valence as horizontal bars (ends drawn at float values; the
+    proof is the exact interval of each :class:`FamilyResult`), the box shaded; a figure, not a proof."""
+    from .certificate import write_atomic_bytes
+    from .plot import STYLE, figure_bytes, matplotlib_module
+    mpl = matplotlib_module()
+    from matplotlib.figure import Figure
+    done = [r for r in results if not r.why]
+    with mpl.rc_context(STYLE):
+        fig = Figure(figsize=(8, 0.32 * len(done) + 1.6), dpi=100, layout="constrained")
+        ax = fig.subplots()
+        for r in done:
+            ax.plot([float(r.box[0]), float(r.box[1])], [r.N, r.N], color="0.85", lw=7, solid_capstyle="butt")
+            if r.certified is not None:
+                lo, hi = (float(_ball(x).mid()) for x in r.certified[:2])
+                ax.plot([lo, hi], [r.N, r.N], color="tab:green", lw=7, solid_capstyle="butt")
+        ax.axvline(0, color="0.3", lw=0.8)
+        ax.set_xlabel("t  (gamma_j + t cos(2 pi k (j - 1) / N))")
+        ax.set_ylabel("valence N")
+        ax.set_yticks([r.N for r in done])
+        ax.invert_yaxis()
+        name, k = (done[0].base["scheme"]["name"], done[0].k) if done else ("", "")
+        ax.set_title(f"{name}, gamma mode k = {k}: certified t (green) within the box (grey)")
+        data = figure_bytes(fig, fmt)
+    write_atomic_bytes(out, data)
+    return data

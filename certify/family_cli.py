@@ -56,6 +56,8 @@ def _parser():
     p.add_argument("--json", action="store_true", help="one JSON object per valence instead of text")
     p.add_argument("--out", default=None, metavar="DIR",
                    help="write family certificates to DIR/families/<scheme>-mode<k>/NXXX.json (replayed first)")
+    p.add_argument("--figure", default=None, metavar="FILE",
+                   help="also draw the certified t-interval per valence (PNG, SVG or PDF; needs certify[plot])")
     p.add_argument("--resolution", default=str(DEFAULT_RESOLUTION),
                    help=f"the widest undecided segment of a certificate, a rational (default {DEFAULT_RESOLUTION})")
     return p
@@ -123,6 +125,18 @@ def family_main(argv, out=None):
         return 2
     for r in results:
         print(json.dumps(_json(r)) if args.json else r.line(), file=out)
+    if args.figure is not None:
+        from .family import approx_draw_family
+        from .plot import MissingMatplotlib
+        fmt = args.figure.rsplit(".", 1)[-1].lower()
+        try:
+            approx_draw_family(results, args.figure, fmt if fmt in ("png", "svg", "pdf") else "png")
+        except MissingMatplotlib as exc:
+            print(f"certify: error: {exc}", file=sys.stderr)
+            return 2
+        except OSError as exc:
+            print(f"certify: error: {args.figure}: {exc.strerror or exc}", file=sys.stderr)
+            return 2
     bad = 0
     if args.out is not None:
         try:

@@ -19,3 +19,6 @@ plot certificates/deng-ma/N045.json --kind quadtree --patch 2,0 -o "$OUT/deng-ma
 plot certificates/li-ma-bao certificates/deng-ma certificates/novara-romani --kind trends \
      -o "$OUT/archive-trends.png"
 ls -l "$OUT"
+# the family showcase (certify family proves the intervals first; the figure draws them)
+"$PY" -m certify.cli family --scheme novara-romani --mode 2 --t=-1/4..1/32 --N 5..20 \
+     --figure "$OUT/family-novara-romani-mode2.png" > /dev/null
