@@ -173,3 +173,199 @@ def test_family_file_envelope(tmp_path):
     bad.write_text(json.dumps(doc))
     with pytest.raises(CheckFailure, match="segments: they end at 1/32, not at the box's end 1/16"):
         RF.verify_family_file(bad)
+
+
+# ------------------------------------------------------------------ mutation run 8 (replay_family.py)
+
+
+def _genuine(k, box, N, scheme=NR):
+    return json.loads(json.dumps(family_certificate(analyse(scheme, k, box, N))))
+
+
+def _fam(key, value):
+    return lambda c: c["family"].__setitem__(key, value)
+
+
+def _mov(key, value):
+    return lambda c: c["moved"].__setitem__(key, value)
+
+
+LONG = "s" * 70
+
+
+@pytest.mark.parametrize("edit,message", [
+    (lambda c: c.update({f"x{i}": 1 for i in range(5)} | {"k" * 40: 1}),
+     "content: unknown field(s) ['kkkkkkkkkkkkkkkkkkkkkkkkkkkkkk', 'x0', 'x1', 'x2']"),
+    (lambda c: c.__setitem__("schema", LONG), f"unknown schema {LONG[:60]!r} (expected certify-family/1)"),
+    (lambda c: c.__setitem__("tool", []), "tool: expected an object, found list"),
+    (lambda c: c["tool"].pop("version"), "tool: missing 'version'"),
+    (lambda c: c.__setitem__("family", []), "family: expected an object, found list"),
+    (lambda c: c["family"].__setitem__("x", 1), "family: unknown field(s) ['x']"),
+    (_fam("kind", "k" * 40), f"family: kind {'k' * 30!r} is not gamma-mode"),
+    (_fam("mode", "2"), "family: mode: expected an integer, found str"),
+    (_fam("mode", 1), "family: mode: 1 is outside 2..7"),
+    (_fam("mode", 8), "family: mode: 8 is outside 2..7"),
+    (_fam("box", "x"), "family: box: expected a list, found str"),
+    (_fam("box", ["0", "1", "2"]), "family: box: 3 entries, 2 required"),
+    (_fam("box", [0, "1"]), "family: box (lower): expected a string, found int"),
+    (_fam("box", ["x", "1"]), "family: box (lower): 'x' is not a rational 'p' or 'p/q'"),
+    (_fam("box", ["0", 1]), "family: box (upper): expected a string, found int"),
+    (_fam("box", ["0", "1" * 201]), "family: box (upper): a string of 201 characters exceeds the limit 200"),
+    (_fam("resolution", 1), "family: resolution: expected a string, found int"),
+    (_mov("x", 1), "moved: unknown field(s) ['x']"),
+    (lambda c: c.__setitem__("moved", []), "moved: expected an object, found list"),
+    (_mov("entry", "2"), "moved: entry: expected an integer, found str"),
+    (_mov("entry", 43), "moved: entry: 43 is outside 0..42"),
+    (_mov("entry", -1), "moved: entry: -1 is outside 0..42"),
+    (_mov("entry", 0), "block 2: entry (0, 0) does not move by s"),
+    (_mov("piece", "x"), "moved: piece: expected a list, found str"),
+    (_mov("piece", [2, 4, 5]), "moved: piece: 3 entries, 4 required"),
+    (_mov("piece", [2, 4, 5, "6"]), "moved: piece index 3: expected an integer, found str"),
+    (_mov("piece", [2, 4, 5, 43]), "moved: piece index 3: 43 is outside 0..42"),
+    (_mov("piece", [2, 4, 5, -1]), "moved: piece index 3: -1 is outside 0..42"),
+    (_mov("piece", [2, 4, 5, 0]), "moved: [2, 4, 5, 0] is not a piece of block 2"),
+    (_mov("piece", [0, 4, 5, 6]), "moved: the piece does not hold the moving entry"),
+    (_mov("s", 1), "moved: s: expected a string, found int"),
+    (_mov("s", "0"), "moved: s must be > 0"),
+    (_mov("s", "1/2"), "block 2: entry (2, 2) does not move by s"),
+    (lambda c: c.__setitem__("segments", "x"), "segments: expected a list, found str"),
+    (lambda c: c.__setitem__("segments", c["segments"] * 4), "segments: 20 entries exceed the limit 16"),
+    (_seg(2, "verdict", "maybe"), "segment 2 verdict: 'maybe' is not one of ['certified', 'fails', 'undecided']"),
+    (lambda c: c["segments"].__setitem__(2, []), "segment 2: expected an object, found list"),
+    (lambda c: c["segments"][2].pop("to"), "segment 2: missing 'to'"),
+    (_seg(0, "from", 0), "segment 0 from: expected a string, found int"),
+    (_seg(0, "to", 0), "segment 0 to: expected a string, found int"),
+    (_seg(0, "witness", 0), "segment 0 witness: expected a string, found int"),
+    (_seg(1, "from", "-1/3"), "segment 1: [-1/3, -209843/1048576] does not continue the segments at -52461/262144"),
+])
+def test_family_records_refused_by_whole_message(edit, message):
+    """Each datum of a family certificate, malformed, refused by its whole one-line message (kills the
+    message, bound and length mutants of _keys, _t, _header, _moved_entry, _segments of run 8)."""
+    assert _failure(_edited(edit)) == message
+
+
+def test_k_at_half_the_valence_is_refused():
+    """k = N/2 (blocks k and N - k are one) is outside the theorem: N = 6, mode 3 (kills _header 116)."""
+    c = _content(6)
+    c["family"]["mode"] = 3
+    assert _failure(c) == "family: mode k = 3 is not below N/2 = 3"
+
+
+def test_degenerate_box_and_single_segment_replay():
+    """A box of one point, [0, 0], is one certified segment [0, 0]; a box inside the certified interval is
+    one certified segment (kills _header 153, _segments 18, 84)."""
+    for box in ((Fr(0), Fr(0)), (Fr(-1, 100), Fr(1, 1000))):
+        got = RF.verify_family_content(_genuine(2, box, 7))
+        assert got.segments == [(box[0], box[1], "certified")]
+
+
+def _segs(*rows):
+    return [{"from": str(p), "to": str(q), "verdict": v, **({"witness": str(w)} if w is not None else {})}
+            for p, q, v, w in rows]
+
+
+def test_failing_segments_are_checked_at_the_end_near_their_witness():
+    """A failing segment that reaches into the admissible t is refused at the end next to its witness, on
+    either side; a witness at the segment's own end is not outside it (kills _segments 129, 142, 143)."""
+    c = _content(7)
+    x_lo, x_hi = Fr(-209843, 1048576), Fr(11293, 1048576)
+    y_hi, a, b = Fr(5647, 524288), Fr(-1, 4), Fr(1, 32)
+    c["segments"] = _segs((a, x_lo, "fails", x_hi), (x_lo, x_hi, "certified", None), (x_hi, y_hi, "undecided", None),
+                          (y_hi, b, "fails", x_hi))
+    assert _failure(copy.deepcopy(c)) == f"segment 0: admissible at its end {x_lo}"
+    c["segments"] = _segs((a, Fr(-52461, 262144), "fails", x_lo), (Fr(-52461, 262144), x_lo, "undecided", None),
+                          (x_lo, x_hi, "certified", None), (x_hi, b, "fails", x_lo))
+    assert _failure(copy.deepcopy(c)) == f"segment 3: admissible at its end {x_hi}"
+    c["segments"][3]["witness"] = str(x_hi)
+    assert _failure(copy.deepcopy(c)) == "segment 3: the witness is not an admissible t outside"
+
+
+def test_base_that_replays_but_is_not_certified(tmp_path):
+    """The divergent variant of the review (gamma_{2j} += (-1)^(j-1)/4) at N = 6: its own certificate
+    replays, not certified; as the base of a family it is refused by name (kills _schemes 20)."""
+    from forgery import divergent_scheme
+    scheme = load_scheme(str(divergent_scheme(tmp_path)))
+    base = certify_valence(scheme, 6)
+    assert base.certified is False
+    c = _content(6)
+    c["base"] = json.loads(json.dumps(base.content))
+    assert _failure(c) == f"base: {scheme.name} is not certified at N = 6"
+
+
+def test_a_base_the_mode_cannot_be_added_to():
+    """A certified base whose gamma default, 0 written as a difference of two 990-digit literals, is too long
+    to take the mode's term (the grammar's 2000 characters): refused by name, the grammar's error shown
+    (kills _schemes 30, 32, 40, 41, 45)."""
+    from certify.api import scheme_from_dict
+    long = copy.deepcopy(NR.data)
+    long["valence"]["general"]["gamma"]["default"] = f"({'1' * 990} - {'1' * 990})"
+    long["name"] = "nr-long"
+    base = certify_valence(scheme_from_dict(long, "nr-long"), 7)
+    assert base.certified is True
+    c = _content(7)
+    c["base"] = json.loads(json.dumps(base.content))
+    msg = _failure(c)
+    assert msg.startswith("family: the family at t = 1: [valence.general] gamma[default]: ") and "2000" in msg, msg
+
+
+def _tiny(F):
+    """cos(2 pi / 7) minus a rational within 2^-2200 of it: nonzero, below every enclosure the checker forms."""
+    import mpmath
+    with mpmath.workprec(2400):
+        q = Fr(int(mpmath.nint(mpmath.cos(2 * mpmath.pi / 7) * mpmath.mpf(2) ** 2200)), 2 ** 2200)
+    return F.cos_turns(Fr(1, 7)) - q, q
+
+
+def test_interval_sign():
+    """intervals.sign: 0 exactly, the sign of nonzero values, None where 2048 bits leave it undecided."""
+    from certify.check.intervals import sign
+    F = NR.weights(7).field
+    x, _ = _tiny(F)
+    assert not x.is_zero() and sign(x) is None
+    assert [sign(v) for v in (F.zero, F(Fr(-1, 3)), F.cos_turns(Fr(1, 7)), -F.cos_turns(Fr(1, 7)))] == [0, -1, 1, -1]
+
+
+def test_convexity_and_admissibility_primitives():
+    """_convex refuses a condition of degree 2 in C, a D3 of degree 3 and a D3 whose C^2 coefficient is not
+    negative (or undecided), each by its message; _admissible fails on an undecided sign (kills _convex 8,
+    13, 14, 18, 26, 30, 41-48, _admissible 3, _sign 5)."""
+    F = NR.weights(7).field
+    c = F.cos_turns(Fr(2, 7))
+    good = hurwitz_cC()
+    RF._convex(good, c)
+    tiny, q = _tiny(F)
+    cases = [({**good, "a0": {(0, 2): Fr(1)}}, "condition a0 has degree 2 in C"),
+             ({**good, "a3": {(0, 2): Fr(-1)}}, "condition a3 has degree 2 in C"),
+             ({**good, "D3": {(0, 3): Fr(-1)}}, "condition D3 has degree 3 in C"),
+             ({**good, "D3": {(0, 2): Fr(1)}}, "D3's C^2 coefficient is not negative"),
+             ({**good, "D3": {(0, 1): Fr(1)}}, "D3's C^2 coefficient is not negative"),
+             ({**good, "D3": {(0, 2): Fr(0)} | {(0, 0): Fr(1)}}, "D3's C^2 coefficient is not negative"),
+             ({**good, "D3": {(1, 2): Fr(1), (0, 2): -q}}, "D3's C^2 coefficient: sign undecided by intervals")]
+    for conds, message in cases:
+        with pytest.raises(CheckFailure) as info:
+            RF._convex(conds, F.cos_turns(Fr(1, 7)))
+        assert str(info.value) == message
+    with pytest.raises(CheckFailure) as info:
+        RF._admissible({"x": {(1, 0): Fr(1), (0, 0): -q}}, F.cos_turns(Fr(1, 7)), F.zero, F.one, Fr(0))
+    assert str(info.value) == "condition x at t = 0: sign undecided by intervals"
+
+
+def test_bases_outside_the_theorem():
+    """A base certified through the Jacobian route but not reflection-symmetric (S_1 is not symmetric) and a
+    base whose K3 already has the root 1/4 (Novara-Romani's mode 3 at the a4 end t = 11/1920, N = 9): both
+    refused by name (kills _schemes 54, 57, 63-65, verify_family_content 36, 55-57)."""
+    from certify.api import scheme_from_dict
+    d = copy.deepcopy(NR.data)
+    d["valence"]["general"]["gamma"]["2"] = "-9/256 + 1/100000"
+    d["valence"]["general"]["gamma"]["3"] = "-1/100000"
+    d["name"] = "nr-asym"
+    base = certify_valence(scheme_from_dict(d, "nr-asym"), 7)
+    assert base.certified is True and base.summary["regularity"]["route"] == "jacobian"
+    c = _content(7)
+    c["base"] = json.loads(json.dumps(base.content))
+    assert _failure(c) == "family: S_1 is not real and reflection-symmetric"
+    edge = certify_valence(mode_scheme(NR, 3, Fr(11, 1920)), 9)
+    assert edge.certified is True
+    c = _genuine(3, (Fr(-1, 100), Fr(1, 1000)), 9)
+    c["base"] = json.loads(json.dumps(edge.content))
+    assert _failure(c) == "moved: K3 of the scheme has the root 1/4"

@@ -20,7 +20,8 @@ from math import isqrt
 from mpmath import iv
 from mpmath.libmp import mpf_neg, mpi_cos_sin
 
-__all__ = ["Box", "zeta_box", "zeta_grid", "enclose", "enclose_ints", "enclose_grid", "real_interval", "sqrt_upper", "PRECISIONS"]
+__all__ = ["Box", "zeta_box", "zeta_grid", "enclose", "enclose_ints", "enclose_grid", "real_interval", "sign", "sqrt_upper",
+           "PRECISIONS"]
 
 PRECISIONS = (64, 128, 256, 512, 1024, 2048)
 
@@ -203,3 +204,13 @@ def real_interval(x):
         if lo > 0 or hi < 0:
             break
     return lo, hi
+
+
+def sign(x):
+    """The sign of a real cyclotomic number x: 0 if x is exactly zero, else 1 or -1 as the enclosure of
+    :func:`real_interval` decides it (an end exactly 0 of the enclosure of a nonzero x also decides it:
+    x lies on the other side), or None if the precision cap leaves 0 strictly inside."""
+    if x.is_zero():
+        return 0
+    lo, hi = real_interval(x)
+    return 1 if lo >= 0 else -1 if hi <= 0 else None

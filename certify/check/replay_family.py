@@ -34,7 +34,7 @@ from ..model.scheme import SchemeError, scheme_from_data
 from .decode import array, integer, mapping, rational, string
 from .envelope import read_document
 from .errors import CheckFailure, expect
-from .intervals import real_interval
+from .intervals import sign
 from .replay_spectrum import charpoly_exact
 from .replay_threshold import hurwitz_cC
 
@@ -165,11 +165,10 @@ def _value(P, c, C):
 
 
 def _sign(x, what):
-    if x.is_zero():
-        return 0
-    lo, hi = real_interval(x)
-    expect(lo > 0 or hi < 0, f"{what}: sign undecided by intervals")
-    return 1 if lo > 0 else -1
+    """:func:`certify.check.intervals.sign`, failing when it is undecided."""
+    s = sign(x)
+    expect(s is not None, f"{what}: sign undecided by intervals")
+    return s
 
 
 def _convex(conds, c):
