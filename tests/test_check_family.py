@@ -369,3 +369,13 @@ def test_bases_outside_the_theorem():
     c = _genuine(3, (Fr(-1, 100), Fr(1, 1000)), 9)
     c["base"] = json.loads(json.dumps(edge.content))
     assert _failure(c) == "moved: K3 of the scheme has the root 1/4"
+
+
+def test_segment_without_a_verdict_and_the_ok_line_of_a_certified_certificate(capsys):
+    """A segment without its verdict is refused by name (kills _segments 36: a KeyError instead); the OK line
+    of a certified valence certificate says certified (kills _verify_one 27, 29, 30 of run 8b)."""
+    assert _failure(_edited(lambda c: c["segments"][2].pop("verdict"))) == "segment 2: missing 'verdict'"
+    path = ROOT / "certificates" / "novara-romani" / "N005.json"
+    assert verify_paths([str(path)]) == 0
+    assert capsys.readouterr().out.splitlines() == [
+        f"OK   novara-romani N=5 {path}: certified [scheme file: matches]", "1 of 1 certificates verified"]
