@@ -12,6 +12,7 @@ analysed: the reason is printed; or a fresh certificate that does not replay), 2
 
 import argparse
 import json
+import re
 import sys
 from fractions import Fraction
 
@@ -30,19 +31,22 @@ class UsageError(ValueError):
     pass
 
 
+_RATIONAL = re.compile(r"-?[0-9]+(/[0-9]+)?")
+
+
 def parse_box(text):
     """'a..b' with rationals a <= b ('-1/8..1/64') -> (Fraction(a), Fraction(b))."""
-    parts = text.split("..")
+    parts = [p.strip() for p in text.split("..")]
+    if len(parts) != 2 or not all(_RATIONAL.fullmatch(p) for p in parts):
+        raise UsageError(f"--t: cannot read {text[:40]!r} (use a..b with rationals p or p/q, e.g. -1/8..1/64)")
+    if max(map(len, parts)) > 60:
+        raise UsageError("--t: an end of more than 60 characters")
     try:
-        if len(parts) != 2:
-            raise ValueError
-        a, b = (Fraction(p.strip()) for p in parts)
-    except (ValueError, ZeroDivisionError):
-        raise UsageError(f"--t: cannot read {text[:40]!r} (use a..b with rationals, e.g. -1/8..1/64)") from None
+        a, b = (Fraction(p) for p in parts)
+    except ZeroDivisionError:
+        raise UsageError(f"--t: cannot read {text[:40]!r} (a zero denominator)") from None
     if a > b:
         raise UsageError(f"--t: empty box {text[:40]!r} ({a} > {b})")
-    if max(len(str(a)), len(str(b))) > 60:
-        raise UsageError("--t: an end of more than 60 characters")
     return a, b
 
 
@@ -117,6 +121,8 @@ def family_main(argv, out=None):
         valences = parse_valences(args.N)
         if not 0 <= args.max_depth <= 30:
             raise UsageError("--max-depth: use 0..30")
+        if args.mode < 2:
+            raise UsageError(f"--mode: {args.mode} (use an integer k >= 2; the theorem also needs k < N/2)")
         resolution = _resolution(args.resolution)
         scheme = load_scheme(args.scheme)
         results = [analyse(scheme, args.mode, box, N, args.max_depth) for N in valences]

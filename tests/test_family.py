@@ -131,8 +131,28 @@ def test_family_command_line():
     lines = [json.loads(x) for x in r.stdout.splitlines()]
     assert r.returncode == 1 and lines[0]["why"].startswith("the theorem needs 2 <= k < N/2")
     assert lines[1]["certified"] == {"lo": "0", "hi": "11/1920", "lo_closed": True, "hi_closed": True}
-    for bad in (["--t=x"], ["--t=1..0"], ["--t=0..1/0"]):
+    for bad in (["--t=x"], ["--t=1..0"], ["--t=0..1/0"], ["--t=1e5..2"], ["--t=0.5..1"], ["--t=0..1.." ]):
         r = _run("--scheme", "novara-romani", "--mode", "2", "--N", "7", *bad)
         assert r.returncode == 2 and r.stderr.count("\n") == 1 and r.stderr.startswith("certify: error: --t:")
+    r = _run("--scheme", "novara-romani", "--mode", "1", "--N", "7", "--t=0..1")
+    assert r.returncode == 2 and r.stderr.startswith("certify: error: --mode: 1 (use an integer k >= 2")
     r = _run("--scheme", "regular", "--mode", "2", "--N", "7", "--t=0..1")
     assert r.returncode == 1 and "no general rule" in r.stdout
+
+
+def test_family_certificates_written_replayed_and_reproducible(tmp_path):
+    """--out writes families/<scheme>-mode<k>/NXXX.json after the checker replays each; the same command
+    gives the same bytes, equal to the archived showcase; certify verify replays them again."""
+    from pathlib import Path
+    archive = Path(__file__).resolve().parent.parent / "certificates" / "families" / "novara-romani-mode2"
+    r = _run("--scheme", "novara-romani", "--mode", "2", "--t=-1/4..1/32", "--N", "5,7", "--out", str(tmp_path))
+    assert r.returncode == 0, r.stderr
+    written = tmp_path / "families" / "novara-romani-mode2"
+    assert sorted(p.name for p in written.iterdir()) == ["N005.json", "N007.json"]
+    assert "OK family novara-romani gamma mode k=2 N=7: fails [-1/4, -52461/262144]" in r.stdout
+    for name in ("N005.json", "N007.json"):
+        assert (written / name).read_bytes() == (archive / name).read_bytes()
+    import subprocess
+    import sys
+    v = subprocess.run([sys.executable, "-m", "certify.cli", "verify", str(tmp_path)], capture_output=True, text=True)
+    assert v.returncode == 0 and "2 of 2 certificates verified" in v.stdout
