@@ -530,7 +530,7 @@ MAX_NETS_HELP = (f"Condition 5.a's budget of nets per subdivision level, all 24 
 def _parser():
     p = argparse.ArgumentParser(prog="certify", description=(
         "Prove Table 3, the spectrum and Condition 5.a of Novara-Romani (CAGD 2015) for a scheme, and write "
-        "one certificate per valence. Subcommands: verify, diff, check, report, plot, frontier, threshold "
+        "one certificate per valence. Subcommands: verify, diff, check, report, plot, frontier, threshold, family "
         "(certify SUBCOMMAND -h)."))
     p.add_argument("--version", action="version", version=f"certify {__version__}")
     p.add_argument("--scheme", required=True, help="a name in schemes/ (or 'all') or a path to a scheme file")
