@@ -42,7 +42,7 @@ from .decisions import (REPLAY_ORDER, condition_names, properties, regularity_sk
 from .decode import array, integer, mapping, string
 from .envelope import read_envelope
 from .errors import CheckFailure, expect as _expect
-from .intervals import real_interval
+from .intervals import sign
 from .pool import process_pool
 from .replay import Replay, decode_element
 from .replay_jacobian import REPLAY_JACOBIAN
@@ -119,12 +119,9 @@ def _condition4_at(r, claim, nu):
         return ("holds" if C == Fraction(25, 64) else "undefined"), False
     s = r.value(claim, f"sigma_{nu}")
     _expect(s * one_plus_cos == Fraction(25, 64) - C, f"claim {claim['name']}: recorded sigma_{nu} is wrong")
-    diff = s - Fraction(29, 2 ** 10)
-    if diff == F.zero:
-        return "holds", True
-    lo, hi = real_interval(diff)
-    _expect(lo > 0 or hi < 0, f"claim {claim['name']}: sign of sigma_{nu} - 29/2^10 undecided by intervals")
-    return ("holds" if lo > 0 else "fails"), True
+    side = sign(s - Fraction(29, 2 ** 10))        # 0 exactly, else decided by intervals
+    _expect(side is not None, f"claim {claim['name']}: sign of sigma_{nu} - 29/2^10 undecided by intervals")
+    return ("holds" if side >= 0 else "fails"), True
 
 
 def replay_condition4(r, claim):
