@@ -40,7 +40,7 @@ import flint
 from .condition4 import admissible, c_interval
 from .conditions import symmetry_claim
 from .model.blocks import dependency_pieces, fourier_block, fourier_sums
-from .model.family import KIND, ModeError, mode_definition
+from .model.family import ModeError, kind_of, mode_definition
 from .model.scheme import SchemeError, scheme_from_data
 from .spectrum import charpoly
 
@@ -52,10 +52,11 @@ class FamilyError(ValueError):
     """A family that this module cannot analyse (one line, for the command line)."""
 
 
-def mode_scheme(scheme, k, t):
+def mode_scheme(scheme, k, t, family="gamma"):
     """S_t (:func:`certify.model.family.mode_definition`) as a scheme."""
     try:
-        return scheme_from_data(mode_definition(scheme.data, k, t), f"{scheme.name} with the gamma mode k = {k}")
+        return scheme_from_data(mode_definition(scheme.data, k, t, family),
+                                f"{scheme.name} with the {family} mode k = {k}")
     except (ModeError, SchemeError) as exc:
         raise FamilyError(f"{scheme.name}: {exc}") from None
 
@@ -76,6 +77,7 @@ class FamilyResult:
     N: int
     k: int
     box: tuple
+    family: str = "gamma"            # the weights moved: "gamma" (K3 moves) or "beta" (only couplings move)
     why: str = ""
     C: object = None                 # C_k of S (exact)
     s: Fraction = None               # the change of C_k per unit of t
@@ -86,10 +88,13 @@ class FamilyResult:
     c: object = dc_field(default=None, repr=False)      # cos(2 pi k / N), exact
 
     def line(self):
-        head = f"N={self.N} k={self.k}"
+        head = f"N={self.N} k={self.k}" + (f" ({self.family})" if self.family != "gamma" else "")
         if self.why:
             return f"{head}: not analysed ({self.why})"
         box = f"box [{self.box[0]}, {self.box[1]}]"
+        if self.family == "beta":
+            return (f"{head}: certified for every t of the {box} (only entries between pieces of blocks {self.k} "
+                    f"and {self.N - self.k} move: no eigenvalue depends on t)")
         ends = "; ".join(f"{side} end {_show(v)}: {cond}, {_MEANING[cond]}" for side, (cond, v) in self.ends.items())
         if self.certified is None:
             return f"{head}: certified for no t of the {box} ({ends})"
@@ -137,6 +142,37 @@ def _block_difference(w0, w1, N, k):
         i = diff[0][0]
         out[nu] = (i, b0, b1)
     return out
+
+
+class _Support:
+    """The dependency graph of two blocks together (an entry is an edge if it is nonzero in either): the
+    graph of block(t) for every t but finitely many, and a supergraph of every block(t)'s."""
+
+    def __init__(self, b0, b1):
+        self.support = [sorted(set(b0.support[i]) | set(b1.support[i])) for i in range(b0.size())]
+
+    def size(self):
+        return len(self.support)
+
+
+def _beta_couplings(w0, w1, N, k):
+    """For a beta mode: every block but k, N - k equals S's; in those two, every entry that moves joins two
+    different pieces, and the pieces of S's block are also those of the graph of both blocks together, so
+    (entries affine in t) every block(t) has S's pieces with S's diagonal blocks: no eigenvalue moves."""
+    for nu in range(N):
+        b0, b1 = fourier_block(w0, nu), fourier_block(w1, nu)
+        diff = [(i, j) for i in range(b0.size()) for j in range(b0.size()) if b0.entry(i, j) != b1.entry(i, j)]
+        if nu not in (k, N - k):
+            if diff:
+                raise FamilyError(f"block {nu} changes with t (entries {diff[:3]})")
+            continue
+        pieces = dependency_pieces(b0)
+        if sorted(dependency_pieces(_Support(b0, b1))) != sorted(pieces):        # the same pieces, any order
+            raise FamilyError(f"block {nu}: the moving entries join pieces")
+        where = {i: n for n, p in enumerate(pieces) for i in p}
+        inside = [(i, j) for i, j in diff if where[i] == where[j]]
+        if inside:
+            raise FamilyError(f"block {nu}: entries {inside[:3]} inside a piece move")
 
 
 def _check_piece(F, nu, N, i, b0, b1, C0):
@@ -203,11 +239,12 @@ def _clip(ends, box):
     return lo_v, hi_v, lo_closed, hi_closed
 
 
-def analyse(scheme, k, box, N, max_depth=10):
-    """The :class:`FamilyResult` at valence N of the family S_t, t in the closed rational box (a, b)."""
+def analyse(scheme, k, box, N, max_depth=10, family="gamma"):
+    """The :class:`FamilyResult` at valence N of the family S_t, t in the closed rational box (a, b), moving
+    ``family`` ("gamma": module docstring; "beta": :func:`_beta_couplings`)."""
     from .api import certify_valence
     box = (Fraction(box[0]), Fraction(box[1]))
-    out = FamilyResult(N, k, box)
+    out = FamilyResult(N, k, box, family)
     if not 2 <= k or 2 * k >= N:
         out.why = f"the theorem needs 2 <= k < N/2 (k = {k}, N = {N})"
         return out
@@ -218,16 +255,21 @@ def analyse(scheme, k, box, N, max_depth=10):
     if not base.certified:
         out.why = f"{scheme.name} itself is not certified at N = {N}: {base.reason}"
         return out
-    moved_scheme = mode_scheme(scheme, k, 1)
+    moved_scheme = mode_scheme(scheme, k, 1, family)
     w0, w1 = scheme.weights(N), moved_scheme.weights(N)
     if w0.field.M != w1.field.M:
         raise FamilyError(f"the mode needs Q(zeta_{w1.field.M}), the scheme Q(zeta_{w0.field.M})")
     if not symmetry_claim(w1).result:
         raise FamilyError(f"the mode breaks the reflection symmetry of {scheme.name}'s rules")
+    out.base = base.content
+    if family == "beta":
+        _beta_couplings(w0, w1, N, k)
+        out.moved, out.certified = {"blocks": [k, N - k]}, (box[0], box[1], True, True)
+        return out
     F, C = w0.field, fourier_sums(w0, "gamma")
     for nu, (i, b0, b1) in sorted(_block_difference(w0, w1, N, k).items()):
         s, c, piece = _check_piece(F, nu, N, i, b0, b1, C[nu])
-    out.base, out.c = base.content, c
+    out.c = c
     out.moved = {"blocks": [k, N - k], "entry": i, "piece": piece, "s": s}
     if not admissible(c, C[k]):
         out.why = f"C_{k} of {scheme.name} itself is on the boundary of the admissible region"
@@ -282,8 +324,10 @@ def segments(r, step=DEFAULT_RESOLUTION):
     of the segment), "fails" (bounded_curvature_spectrum fails for every t), "undecided" (at most ``step``
     wide, around an end of the theorem's interval).  A failing segment names a ``witness``: an admissible t
     on the other side of the gap (the admissible t form an interval, so every t of the segment is not)."""
-    y_lo, x_lo, x_hi, y_hi = _boundary_points(r, step)
     a, b = r.box
+    if r.family == "beta":
+        return [{"from": a, "to": b, "verdict": "certified"}]
+    y_lo, x_lo, x_hi, y_hi = _boundary_points(r, step)
     cuts = sorted({a, b} | {p for p in (y_lo, x_lo, x_hi, y_hi) if a < p < b})
 
     def verdict(m):
@@ -309,10 +353,11 @@ def family_certificate(r, step=DEFAULT_RESOLUTION):
     segs = segments(r, step)
     return {
         "schema": SCHEMA, "tool": {"name": "certify", "version": __version__},
-        "family": {"kind": KIND, "mode": r.k, "box": [str(r.box[0]), str(r.box[1])], "resolution": str(step)},
+        "family": {"kind": kind_of(r.family), "mode": r.k, "box": [str(r.box[0]), str(r.box[1])],
+                   "resolution": str(step)},
         "N": r.N, "base": r.base,
-        "moved": {"blocks": r.moved["blocks"], "entry": r.moved["entry"], "piece": r.moved["piece"],
-                  "s": str(r.moved["s"])},
+        "moved": {"blocks": r.moved["blocks"]} if r.family == "beta" else {
+            "blocks": r.moved["blocks"], "entry": r.moved["entry"], "piece": r.moved["piece"], "s": str(r.moved["s"])},
         "segments": [{**{k: str(v) for k, v in seg.items() if k != "verdict"}, "verdict": seg["verdict"]}
                      for seg in segs],
     }

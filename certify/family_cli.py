@@ -20,11 +20,12 @@ from .family import DEFAULT_RESOLUTION, FamilyError, _show, analyse, family_cert
 
 __all__ = ["family_main", "parse_box"]
 
-DESCRIPTION = ("For the family S_t of a scheme whose gammas move along one symmetric Fourier mode k "
+DESCRIPTION = ("For the family S_t of a scheme whose gammas (or betas) move along one symmetric Fourier mode k "
                "(gamma_j + t cos(2 pi k (j - 1) / N)), prove per valence the exact t-interval of the box on which S_t "
                "stays certified (convergence, C1, bounded-curvature spectrum): only blocks k and N - k move, in one "
                "entry of the piece K3 of (4.5), so the answer is the admissible C-interval of the Condition 4 "
-               "threshold theorem.")
+               "threshold theorem.  A beta mode (beta_j + t (cos(2 pi k (j - 1) / N) + cos(2 pi k (j - 2) / N))) "
+               "moves only entries between pieces: certified for every t.")
 
 
 class UsageError(ValueError):
@@ -54,6 +55,8 @@ def _parser():
     p = argparse.ArgumentParser(prog="certify family", description=DESCRIPTION)
     p.add_argument("--scheme", required=True, help="a scheme name or file (its general rule's gamma is moved)")
     p.add_argument("--mode", required=True, type=int, help="the Fourier mode k (2 <= k < N/2)")
+    p.add_argument("--family", choices=("gamma", "beta"), default="gamma",
+                   help="the weights moved: gamma (default; the piece K3 moves) or beta (only couplings move)")
     p.add_argument("--t", required=True, help="the parameter box a..b (rationals)")
     p.add_argument("--N", required=True, help="valences: a..b, a,b,c or a mix")
     p.add_argument("--max-depth", type=int, default=10, help="Condition 5.a's depth cap for the base scheme")
@@ -94,7 +97,7 @@ def _write(results, out_dir, resolution, out):
             print(f"FAIL (fresh family certificate N={r.N}): {exc}", file=out)
             bad += 1
             continue
-        path = Path(out_dir) / "families" / f"{checked.name}-mode{checked.k}" / f"N{r.N:03d}.json"
+        path = Path(out_dir) / "families" / checked.folder / f"N{r.N:03d}.json"
         path.parent.mkdir(parents=True, exist_ok=True)
         write_atomic_text(path, document_text(content))
         print(f"{checked.line()} [written to {path}]", file=out)
@@ -102,7 +105,7 @@ def _write(results, out_dir, resolution, out):
 
 
 def _json(r):
-    out = {"N": r.N, "k": r.k, "box": [str(r.box[0]), str(r.box[1])], "why": r.why}
+    out = {"N": r.N, "k": r.k, "family": r.family, "box": [str(r.box[0]), str(r.box[1])], "why": r.why}
     if not r.why:
         out["ends"] = {side: {"condition": cond, "t": _show(v)} for side, (cond, v) in r.ends.items()}
         out["certified"] = None if r.certified is None else {
@@ -125,7 +128,7 @@ def family_main(argv, out=None):
             raise UsageError(f"--mode: {args.mode} (use an integer k >= 2; the theorem also needs k < N/2)")
         resolution = _resolution(args.resolution)
         scheme = load_scheme(args.scheme)
-        results = [analyse(scheme, args.mode, box, N, args.max_depth) for N in valences]
+        results = [analyse(scheme, args.mode, box, N, args.max_depth, args.family) for N in valences]
     except (UsageError, FamilyError, SchemeError, ValueError) as exc:
         print(f"certify: error: {exc}", file=sys.stderr)
         return 2

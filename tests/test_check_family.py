@@ -62,7 +62,9 @@ def _seg(n, key, value):
     (lambda c: c.__setitem__("schema", "x"), "unknown schema 'x' (expected certify-family/1)"),
     (lambda c: c.__setitem__("extra", 1), "content: unknown field(s) ['extra']"),
     (lambda c: c["tool"].__setitem__("version", "9.9"), "tool: not a certify version this checker reads"),
-    (lambda c: c["family"].__setitem__("kind", "beta-mode"), "family: kind 'beta-mode' is not gamma-mode"),
+    (lambda c: c["family"].__setitem__("kind", "beta-mode"), "moved: unknown field(s) ['entry', 'piece', 's']"),
+    (lambda c: c["family"].__setitem__("kind", "alpha-mode"),
+     "family: kind 'alpha-mode' is not one of ['beta-mode', 'gamma-mode']"),
     (lambda c: c["family"].__setitem__("mode", 4), "family: mode k = 4 is not below N/2 = 7/2"),
     (lambda c: c["family"].__setitem__("mode", 3), "moved: blocks must be [3, 4]"),
     (lambda c: c["family"].__setitem__("box", ["1", "0"]), "family: box [1, 0] is empty"),
@@ -201,7 +203,7 @@ LONG = "s" * 70
     (lambda c: c["tool"].pop("version"), "tool: missing 'version'"),
     (lambda c: c.__setitem__("family", []), "family: expected an object, found list"),
     (lambda c: c["family"].__setitem__("x", 1), "family: unknown field(s) ['x']"),
-    (_fam("kind", "k" * 40), f"family: kind {'k' * 30!r} is not gamma-mode"),
+    (_fam("kind", "k" * 40), f"family: kind {'k' * 30!r} is not one of ['beta-mode', 'gamma-mode']"),
     (_fam("mode", "2"), "family: mode: expected an integer, found str"),
     (_fam("mode", 1), "family: mode: 1 is outside 2..7"),
     (_fam("mode", 8), "family: mode: 8 is outside 2..7"),
@@ -379,3 +381,68 @@ def test_segment_without_a_verdict_and_the_ok_line_of_a_certified_certificate(ca
     assert verify_paths([str(path)]) == 0
     assert capsys.readouterr().out.splitlines() == [
         f"OK   novara-romani N=5 {path}: certified [scheme file: matches]", "1 of 1 certificates verified"]
+
+
+def _beta(N=7, box=(Fr(-10), Fr(10))):
+    return json.loads(json.dumps(family_certificate(analyse(NR, 2, box, N, family="beta"))))
+
+
+@pytest.mark.parametrize("edit,message", [
+    (lambda c: c["moved"].__setitem__("entry", 2), "moved: unknown field(s) ['entry']"),
+    (lambda c: c["moved"].__setitem__("blocks", [2, 4]), "moved: blocks must be [2, 5]"),
+    (lambda c: c["segments"].append(dict(c["segments"][0])), "segments: 2 entries, 1 required"),
+    (lambda c: c["segments"][0].__setitem__("verdict", "fails"),
+     "segments: a beta mode is one certified segment, the box [-10, 10]"),
+    (lambda c: c["segments"][0].__setitem__("to", "11"), "segments: a beta mode is one certified segment, the box [-10, 10]"),
+    (lambda c: c["segments"][0].__setitem__("x", 1), "segment 0: unknown field(s) ['x']"),
+    (lambda c: c["family"].__setitem__("kind", "gamma-mode"), "moved: missing 'entry'"),
+    (lambda c: c["family"].__setitem__("mode", 3), "moved: blocks must be [3, 4]"),
+])
+def test_beta_family_forgeries(edit, message):
+    c = _beta()
+    edit(c)
+    assert _failure(c) == message
+
+
+def test_beta_family_replays():
+    got = RF.verify_family_content(_beta())
+    assert got.folder == "novara-romani-beta-mode2" and got.segments == [(Fr(-10), Fr(10), "certified")]
+    assert got.line() == "OK family novara-romani beta mode k=2 N=7: certified [-10, 10]"
+
+
+class _FakeBlock:
+    """A 43x43 block with the given nonzero entries {(i, j): value} (the diagonal 1/8 unless given)."""
+
+    def __init__(self, entries):
+        self.entries = {(i, i): Fr(1, 8) for i in range(43)} | entries
+        self.support = [sorted(j for (r, j), v in self.entries.items() if r == i and v != 0) for i in range(43)]
+
+    def entry(self, i, j):
+        return self.entries.get((i, j), Fr(0))
+
+    def size(self):
+        return 43
+
+
+@pytest.mark.parametrize("moved,message", [
+    ({(0, 1): Fr(1), (1, 0): Fr(1)}, "block 2: the moving entries join pieces"),
+    ({(0, 0): Fr(1, 4)}, "block 2: an entry inside a piece moves"),
+    ({(0, 1): Fr(1)}, None),                              # a coupling between two pieces: allowed
+])
+def test_couplings_step_on_made_up_blocks(monkeypatch, moved, message):
+    """The beta step on made-up blocks: entries of block 2 (and 5) that merge two pieces, or that lie inside
+    one, are refused; a coupling between pieces is accepted; another block that moves is refused."""
+    def fake(w, nu):
+        return _FakeBlock(moved if (w == "w1" and nu in (2, 5)) else {})
+    monkeypatch.setattr(RF, "fourier_block", fake)
+    c = _beta()
+    if message is None:
+        assert RF._couplings(c, "w0", "w1", 7, 2, (Fr(-10), Fr(10))) == [(Fr(-10), Fr(10), "certified")]
+    else:
+        with pytest.raises(CheckFailure) as info:
+            RF._couplings(c, "w0", "w1", 7, 2, (Fr(-10), Fr(10)))
+        assert str(info.value) == message
+    monkeypatch.setattr(RF, "fourier_block", lambda w, nu: _FakeBlock({(0, 1): Fr(1)} if w == "w1" and nu == 3 else {}))
+    with pytest.raises(CheckFailure) as info:
+        RF._couplings(c, "w0", "w1", 7, 2, (Fr(-10), Fr(10)))
+    assert str(info.value) == "block 3 moves with t"

@@ -156,3 +156,26 @@ def test_family_certificates_written_replayed_and_reproducible(tmp_path):
     import sys
     v = subprocess.run([sys.executable, "-m", "certify.cli", "verify", str(tmp_path)], capture_output=True, text=True)
     assert v.returncode == 0 and "2 of 2 certificates verified" in v.stdout
+
+
+@pytest.mark.parametrize("N,k", [(5, 2), (7, 3), (9, 2), (12, 5)])
+def test_beta_modes_move_no_eigenvalue(N, k):
+    """A symmetric beta mode k >= 2 moves only entries between pieces of blocks k and N - k: every t of the
+    box is certified, and far-off t (-10, 1000) taken as ordinary schemes certify."""
+    r = analyse(NR, k, (Fr(-10), Fr(1000)), N, family="beta")
+    assert r.why == "" and r.certified == (Fr(-10), Fr(1000), True, True)
+    assert "no eigenvalue depends on t" in r.line()
+    for t in (Fr(-10), Fr(1000)):
+        res = certify_valence(mode_scheme(NR, k, t, "beta"), N)
+        assert res.certified is True, (t, res.reason)
+
+
+def test_beta_mode_weights_are_symmetric_about_three_halves():
+    """beta_j(t) - beta_j = t (cos(2 pi k (j-1)/N) + cos(2 pi k (j-2)/N)), equal for j and 3 - j (mod N)."""
+    N, k, t = 7, 2, Fr(1, 8)
+    w0, w1 = NR.weights(N), mode_scheme(NR, k, t, "beta").weights(N)
+    F = w0.field
+    d = [w1.values["beta"][j - 1] - w0.values["beta"][j - 1] for j in range(1, N + 1)]
+    assert d == [t * (F.cos_turns(Fr(k * (j - 1), N)) + F.cos_turns(Fr(k * (j - 2), N))) for j in range(1, N + 1)]
+    assert all(d[j - 1] == d[(3 - j - 1) % N] for j in range(1, N + 1))
+    assert w1.values["gamma"] == w0.values["gamma"]

@@ -29,7 +29,7 @@ What is replayed, and why it proves the recorded verdicts (docs/families.md):
 from fractions import Fraction
 
 from ..model.blocks import dependency_pieces, fourier_block
-from ..model.family import KIND, ModeError, mode_definition
+from ..model.family import KINDS, ModeError, mode_definition
 from ..model.scheme import SchemeError, scheme_from_data
 from .decode import array, integer, mapping, rational, string
 from .envelope import read_document
@@ -48,14 +48,15 @@ MAX_RATIONAL = 200            # characters of a recorded rational t
 
 
 class FamilyCheck:
-    """A family certificate that replays: scheme, mode, N and the verified segments."""
+    """A family certificate that replays: scheme, weights moved, mode, N and the verified segments."""
 
-    def __init__(self, name, k, N, segments):
-        self.name, self.k, self.N, self.segments = name, k, N, segments
+    def __init__(self, name, family, k, N, segments):
+        self.name, self.family, self.k, self.N, self.segments = name, family, k, N, segments
+        self.folder = f"{name}-mode{k}" if family == "gamma" else f"{name}-{family}-mode{k}"
 
     def line(self):
         parts = ", ".join(f"{v} [{p}, {q}]" for p, q, v in self.segments)
-        return f"OK family {self.name} gamma mode k={self.k} N={self.N}: {parts}"
+        return f"OK family {self.name} {self.family} mode k={self.k} N={self.N}: {parts}"
 
 
 def _keys(obj, keys, what):
@@ -70,7 +71,7 @@ def _t(x, what):
 
 
 def _header(content):
-    """Steps 0: the record's shape; returns (k, (a, b), resolution, N)."""
+    """Step 0: the record's shape; returns (weights moved, k, (a, b), resolution, N)."""
     _keys(content, KEYS, "content")
     expect(content["schema"] == SCHEMA, f"unknown schema {str(content['schema'])[:60]!r} (expected {SCHEMA})")
     from .verify import MAX_N, TOOL_VERSIONS
@@ -79,7 +80,8 @@ def _header(content):
            and TOOL_VERSIONS.fullmatch(tool["version"]) is not None, "tool: not a certify version this checker reads")
     family = content["family"]
     _keys(family, ("kind", "mode", "box", "resolution"), "family")
-    expect(family["kind"] == KIND, f"family: kind {str(family['kind'])[:30]!r} is not {KIND}")
+    moved = next((f for f, kind in KINDS.items() if kind == family["kind"]), None)
+    expect(moved is not None, f"family: kind {str(family['kind'])[:30]!r} is not one of {sorted(KINDS.values())}")
     N = integer(content["N"], "N", 5, MAX_N)
     k = integer(family["mode"], "family: mode", 2, N)
     expect(2 * k < N, f"family: mode k = {k} is not below N/2 = {Fraction(N, 2)}")
@@ -88,10 +90,10 @@ def _header(content):
     expect(a <= b, f"family: box [{a}, {b}] is empty")
     resolution = _t(family["resolution"], "family: resolution")
     expect(resolution > 0, "family: resolution must be > 0")
-    return k, (a, b), resolution, N
+    return moved, k, (a, b), resolution, N
 
 
-def _schemes(content, N, k):
+def _schemes(content, N, k, family):
     """Steps 1-2: the base certificate replays and is certified; S and S_1 (their weights at N)."""
     from .verify import real, symmetric, verify_content
     base = content["base"]
@@ -102,7 +104,7 @@ def _schemes(content, N, k):
         raise CheckFailure(f"base certificate: {exc}") from None
     expect(summary.get("certified") is True, f"base: {scheme.name} is not certified at N = {N}")
     try:
-        moved = scheme_from_data(mode_definition(scheme.data, k, 1), "the family at t = 1")
+        moved = scheme_from_data(mode_definition(scheme.data, k, 1, family), "the family at t = 1")
         w0, w1 = scheme.weights(N), moved.weights(N)
     except (ModeError, SchemeError) as exc:
         raise CheckFailure(f"family: {exc}") from None
@@ -213,16 +215,55 @@ def _segments(content, box, resolution, conds, c, C0, s):
     return out
 
 
+class _Support:
+    """The dependency graph of two blocks together: an edge where either has an exactly nonzero entry."""
+
+    def __init__(self, b0, b1):
+        self.support = [sorted(set(b0.support[i]) | set(b1.support[i])) for i in range(b0.size())]
+
+    def size(self):
+        return len(self.support)
+
+
+def _couplings(content, w0, w1, N, k, box):
+    """A beta mode (docs/families.md): every block but k, N - k equals S's; in those two every entry that
+    moves joins two different pieces of S's block, whose pieces are also those of both blocks' graph
+    together.  Entries are affine in t, so every block(t) has S's pieces and S's diagonal blocks: no
+    eigenvalue moves, and S_t is certified for every t; the one segment must say so."""
+    moved = content["moved"]
+    _keys(moved, ("blocks",), "moved")
+    expect(moved["blocks"] == [k, N - k], f"moved: blocks must be [{k}, {N - k}]")
+    for nu in range(N):
+        b0, b1 = fourier_block(w0, nu), fourier_block(w1, nu)
+        if nu not in (k, N - k):
+            expect(all(b1.entry(r, q) == b0.entry(r, q) for r in range(43) for q in range(43)),
+                   f"block {nu} moves with t")
+            continue
+        pieces = dependency_pieces(b0)
+        expect(sorted(dependency_pieces(_Support(b0, b1))) == sorted(pieces),       # the same pieces, any order
+               f"block {nu}: the moving entries join pieces")
+        where = {i: n for n, p in enumerate(pieces) for i in p}
+        expect(all(where[r] != where[q] or b1.entry(r, q) == b0.entry(r, q) for r in range(43) for q in range(43)),
+               f"block {nu}: an entry inside a piece moves")
+    segs = array(content["segments"], "segments", length=1)
+    _keys(segs[0], ("from", "to", "verdict"), "segment 0")
+    expect([segs[0]["from"], segs[0]["to"], segs[0]["verdict"]] == [str(box[0]), str(box[1]), "certified"],
+           f"segments: a beta mode is one certified segment, the box [{box[0]}, {box[1]}]")
+    return [(box[0], box[1], "certified")]
+
+
 def verify_family_content(content):
     """Replay a family certificate's content; returns a :class:`FamilyCheck` or raises CheckFailure."""
-    k, box, resolution, N = _header(content)
-    scheme, w0, w1 = _schemes(content, N, k)
+    family, k, box, resolution, N = _header(content)
+    scheme, w0, w1 = _schemes(content, N, k, family)
+    if family == "beta":
+        return FamilyCheck(scheme.name, family, k, N, _couplings(content, w0, w1, N, k, box))
     i, piece, s = _moved_entry(content, w0, w1, N, k)
     c, C0 = _piece(w0, w1, N, k, i, piece)
     conds = hurwitz_cC()
     expect(_sign(_value(conds["a4"], c, C0), "a4 of the scheme") != 0, "moved: K3 of the scheme has the root 1/4")
     _convex(conds, c)
-    return FamilyCheck(scheme.name, k, N, _segments(content, box, resolution, conds, c, C0, s))
+    return FamilyCheck(scheme.name, family, k, N, _segments(content, box, resolution, conds, c, C0, s))
 
 
 def verify_family_file(path):

@@ -424,10 +424,9 @@ def _verify_family_one(path):
     res, why = _fail_closed(verify_family_file, path)
     if res is None:
         return False, [f"FAIL family {_who(path)}{path}: {why}"]
-    expect_name = Path(path).parent.name
-    if expect_name != f"{res.name}-mode{res.k}" or Path(path).name != f"N{res.N:03d}.json":
-        return False, [f"FAIL family {_who(path)}{path}: the file is not where the family {res.name}-mode{res.k} "
-                       f"N={res.N} belongs ({FAMILIES_DIR}/{res.name}-mode{res.k}/N{res.N:03d}.json)"]
+    if Path(path).parent.name != res.folder or Path(path).name != f"N{res.N:03d}.json":
+        return False, [f"FAIL family {_who(path)}{path}: the file is not where the family {res.folder} "
+                       f"N={res.N} belongs ({FAMILIES_DIR}/{res.folder}/N{res.N:03d}.json)"]
     return True, [f"OK   {res.line().removeprefix('OK ')} {path}"]
 
 

@@ -1,37 +1,52 @@
-"""The family S_t of a scheme: one symmetric Fourier mode added to its face weights gamma (specification
-shared by :mod:`certify.family`, the producer, and :mod:`certify.check.replay_family`, the checker).
+"""The family S_t of a scheme: one symmetric Fourier mode added to its face weights (specification shared
+by :mod:`certify.family`, the producer, and :mod:`certify.check.replay_family`, the checker).
 
-S_t is S with every gamma_j of its general rule replaced by gamma_j + t cos(2 pi k (j - 1) / N): the
-expressions of the definition are edited, so S_t's weights are exactly those of S plus the mode
-(the grammar's cos and pi are exact in Q(zeta_M), :mod:`certify.model.expr`).
+Two kinds, each symmetric about its family's axis of reflection (docs/reading-notes.md section 1:
+gamma_{2j} = gamma_{2j'} for j' = 2 - j, beta_{2j-1} = beta_{2j'-1} for j' = 3 - j) and exact in Q(zeta_N):
+
+- ``gamma-mode``: gamma_j + t cos(2 pi k (j - 1) / N);
+- ``beta-mode``: beta_j + t (cos(2 pi k (j - 1) / N) + cos(2 pi k (j - 2) / N)) (= 2 cos(pi k / N)
+  cos(2 pi k (j - 3/2) / N): the reflection j -> 3 - j swaps the two terms).
+
+The expressions of the definition's general rule are edited, so S_t's weights are exactly those of S plus
+the mode (the grammar's cos and pi are exact in Q(zeta_M), :mod:`certify.model.expr`).
 """
 
 import copy
 from fractions import Fraction
 
-__all__ = ["KIND", "ModeError", "mode_definition"]
+__all__ = ["KINDS", "ModeError", "mode_definition", "kind_of"]
 
-KIND = "gamma-mode"
+KINDS = {"gamma": "gamma-mode", "beta": "beta-mode"}
+_TERMS = {"gamma": "cos(2*pi*{k}*(J-1)/N)", "beta": "(cos(2*pi*{k}*(J-1)/N) + cos(2*pi*{k}*(J-2)/N))"}
 
 
 class ModeError(ValueError):
     """A definition the mode cannot be added to."""
 
 
-def mode_definition(data, k, t):
-    """The definition (a new dict) of S_t for the definition ``data`` of S, an int mode k >= 1 and a
-    rational t: its general rule's gamma gets ``(old) + (t)*cos(2*pi*k*(j-1)/N)`` in the default and, with
-    j replaced by the index, in every explicit entry.  Raises ModeError if there is no such rule."""
+def kind_of(family):
+    """The recorded kind of a family of weights ("gamma" -> "gamma-mode")."""
+    return KINDS[family]
+
+
+def mode_definition(data, k, t, family="gamma"):
+    """The definition (a new dict) of S_t for the definition ``data`` of S, an int mode k >= 1, a rational t
+    and the weights moved (``family``, "gamma" or "beta"): the general rule's expressions of that family get
+    ``(old) + (t)*mode`` in the default and, with j replaced by the index, in every explicit entry.  Raises
+    ModeError if there is no such rule."""
     if type(k) is not int or k < 1:
         raise ModeError(f"mode k = {k!r}: a positive integer is required")
+    if family not in KINDS:
+        raise ModeError(f"family {str(family)[:20]!r}: the mode moves gamma or beta")
     t = Fraction(t)
     data = copy.deepcopy(data)
     general = data.get("valence", {}).get("general") if isinstance(data.get("valence"), dict) else None
-    gamma = general.get("gamma") if isinstance(general, dict) else None
-    if not isinstance(gamma, dict) or not isinstance(gamma.get("default"), str):
-        raise ModeError("the mode family needs a general rule whose gamma has a default expression")
-    term = f"({t.numerator}/{t.denominator})*cos(2*pi*{k}*(J-1)/N)"
-    general["gamma"] = {key: f"({value}) + " + term.replace("J", "j" if key == "default" else f"({key})")
-                        for key, value in gamma.items()}
-    data["name"] = f"{data.get('name')}-mode{k}"
+    weights = general.get(family) if isinstance(general, dict) else None
+    if not isinstance(weights, dict) or not isinstance(weights.get("default"), str):
+        raise ModeError(f"the mode family needs a general rule whose {family} has a default expression")
+    term = f"({t.numerator}/{t.denominator})*" + _TERMS[family].format(k=k)
+    general[family] = {key: f"({value}) + " + term.replace("J", "j" if key == "default" else f"({key})")
+                       for key, value in weights.items()}
+    data["name"] = f"{data.get('name')}-{family}-mode{k}" if family != "gamma" else f"{data.get('name')}-mode{k}"
     return data
