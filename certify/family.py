@@ -1,35 +1,39 @@
-"""Scheme families, first class: one symmetric Fourier mode of the face weights (issue 11; docs/families.md).
+"""Scheme families: one symmetric Fourier mode of the face weights (issue 11; docs/families.md).
 
-The family of a scheme S, a mode k and a parameter t is S_t: every gamma_j of S's general rule plus
-t cos(2 pi k (j - 1) / N) (the symmetry axis of gamma is j = 1).  For one valence N, with
-3 <= k < N/2, :func:`analyse` proves, by exact computation in Q(zeta_M):
+The family of a scheme S, a mode k and a parameter t is S_t (:func:`certify.model.family.mode_definition`):
+every gamma_j of S's general rule plus t cos(2 pi k (j - 1) / N) (the symmetry axis of gamma is j = 1), or
+every beta_j plus t (cos(2 pi k (j - 1) / N) + cos(2 pi k (j - 2) / N)) (axis j = 3/2).  For one valence N,
+with 2 <= k < N/2, :func:`analyse` proves, by exact computation in Q(zeta_M):
 
-1. S is certified at N (the main job's proof, :func:`certify.api.certify_valence`), with the eigenvalue
-   eta = 1/4 in blocks other than k and N - k;
-2. every Fourier block of S_1 other than k, N - k equals S's entry by entry; blocks k and N - k differ
-   from S's in one diagonal entry (i, i), by s, where the entry of S is C_k; the entries of a block are
-   linear in the weights and the weights of S_t are affine in t, so the same holds for every t, with
+1. S is certified at N (the main job's proof, :func:`certify.api.certify_valence`);
+2. (gamma) every Fourier block of S_1 other than k, N - k equals S's entry by entry; blocks k and N - k
+   differ from S's in one diagonal entry (i, i), by s, where the entry of S is C_k; the entries of a block
+   are linear in the weights and the weights of S_t are affine in t, so the same holds for every t, with
    the difference t s (eq. (3.1)-(3.2));
-3. that entry lies in a piece (strongly connected component) of four indices whose characteristic
+3. (gamma) that entry lies in a piece (strongly connected component) of four indices whose characteristic
    polynomial, at t = 0 and at t = 1, is the quartic of (4.5) at c = cos(2 pi k/N) and C = C_k,
    C_k + s; both sides are affine in t, so for every t the piece's eigenvalues are the quartic's
    roots at C = C_k + t s; the other pieces, hence their eigenvalues, do not depend on t (a diagonal
-   entry does not change the pieces).
+   entry does not change the pieces); (C_k, c) is admissible, so S's K3 has no root 1/4.
 
 So every eigenvalue of every block of S_t is one of S, except the four roots of the quartic at
-(c_k, C_k + t s) in blocks k and N - k; S's certificate proves that every eigenvalue of those blocks has
-modulus < 1/4 (bounded_curvature_spectrum, no eta there), and the blocks 0, 1, N - 1 that carry 1,
-1/2, the eigenvector and with it the characteristic map, Condition 5.a and the Jacobian route are S's.
-Hence (Section 5.1, and the decision rules of :mod:`certify.check.decisions`): **S_t is certified iff
-every root of the quartic at (c_k, C_k + t s) has modulus < 1/4**, i.e. iff lower < C_k + t s < upper
-for the admissible open C-interval at c_k of the Condition 4 threshold theorem
-(:func:`certify.condition4.c_interval`; certificate ``certificates/condition4/threshold.json``).
-Outside it a root has modulus >= 1/4 and bounded_curvature_spectrum fails (C1 is not affected while the
-roots stay below 1/2; not examined here).  Conditions 1-3 and the symmetry are unchanged: the mode has
-no nu = 0 part and is symmetric; Condition 4 (which "certified" does not need) moves at nu = k, N - k.
+(c_k, C_k + t s) in blocks k and N - k; S's certificate proves that every eigenvalue other than 1, 1/2 and
+1/4 has modulus < 1/4 (bounded_curvature_spectrum), and the eigenvalues 1/4 of blocks k, N - k lie
+outside K3, so they stay; the blocks 0, 1, N - 1 that carry 1, 1/2, the eigenvector and with it the
+characteristic map, Condition 5.a and the Jacobian route are S's.  Hence (Section 5.1, and the decision
+rules of :mod:`certify.check.decisions`): **S_t is certified iff every root of the quartic at
+(c_k, C_k + t s) has modulus < 1/4, or it is the a4 end (a simple root 1/4, counted with eta)**, i.e. iff
+lower < C_k + t s < upper (<= upper at an a4 end) for the admissible open C-interval at c_k of the
+Condition 4 threshold theorem (:func:`certify.condition4.c_interval`; certificate
+``certificates/condition4/threshold.json``).  Outside it a root of modulus >= 1/4 other than 1/4 exists
+and bounded_curvature_spectrum fails (C1 is not affected while the roots stay below 1/2; not examined
+here).  Conditions 1-3 and the symmetry are unchanged: the mode has no nu = 0 part and is symmetric;
+Condition 4 (which "certified" does not need) moves at nu = k, N - k.
 
-Not yet: a family certificate that ``certify verify`` replays (the result is the producer's exact proof,
-not independently checked), modes of alpha or beta, several modes, general parameter boxes.
+(beta) :func:`_beta_couplings`: only entries between pieces move, no eigenvalue depends on t, S_t is
+certified for every t.  The family certificate (:func:`family_certificate`, schema ``certify-family/1``)
+is replayed by :mod:`certify.check.replay_family`.  Not yet: alpha modes, several modes at once, general
+parameters (docs/families.md, "Next").
 """
 
 from dataclasses import dataclass, field as dc_field
@@ -71,8 +75,8 @@ def quartic(F, c, C):
 
 @dataclass
 class FamilyResult:
-    """One valence: ``certified`` is the open t-interval (lo, hi) of the theorem intersected with the box,
-    or None; ``why`` says why not, when the theorem does not apply."""
+    """One valence: ``certified`` is (lo, hi, lo_closed, hi_closed), the t of the box on which S_t is
+    certified, or None if there are none; ``why`` says why not, when the theorem does not apply."""
 
     N: int
     k: int
@@ -128,7 +132,8 @@ def _show(v):
 
 
 def _block_difference(w0, w1, N, k):
-    """Step 2: {nu: (i, C0, s)} for nu = k, N - k, or raise FamilyError (the theorem does not apply)."""
+    """Step 2: {nu: (i, block of S, block of S_1)} for nu = k, N - k, or raise FamilyError (the theorem does
+    not apply)."""
     out = {}
     for nu in range(N):
         b0, b1 = fourier_block(w0, nu), fourier_block(w1, nu)
@@ -177,7 +182,7 @@ def _beta_couplings(w0, w1, N, k):
 
 def _check_piece(F, nu, N, i, b0, b1, C0):
     """Step 3: the piece of index i has four indices and its characteristic polynomial is the quartic at
-    (c_nu, C0) in b0 and at (c_nu, C0 + s) in b1; returns s."""
+    (c_nu, C0) in b0 and at (c_nu, C0 + s) in b1; returns (s, c_nu, the piece)."""
     piece = next(p for p in dependency_pieces(b0) if i in p)
     if len(piece) != 4 or piece != next(p for p in dependency_pieces(b1) if i in p):
         raise FamilyError(f"block {nu}: the moving entry ({i}, {i}) lies in a piece of {len(piece)} indices, not K3")
@@ -380,12 +385,14 @@ def approx_draw_family(results, out, fmt="png"):
                 lo, hi = (float(_ball(x).mid()) for x in r.certified[:2])
                 ax.plot([lo, hi], [r.N, r.N], color="tab:green", lw=7, solid_capstyle="butt")
         ax.axvline(0, color="0.3", lw=0.8)
-        ax.set_xlabel("t  (gamma_j + t cos(2 pi k (j - 1) / N))")
+        family = done[0].family if done else "gamma"
+        ax.set_xlabel("t  (gamma_j + t cos(2 pi k (j - 1) / N))" if family == "gamma" else
+                      "t  (beta_j + t (cos(2 pi k (j - 1) / N) + cos(2 pi k (j - 2) / N)))")
         ax.set_ylabel("valence N")
         ax.set_yticks([r.N for r in done])
         ax.invert_yaxis()
         name, k = (done[0].base["scheme"]["name"], done[0].k) if done else ("", "")
-        ax.set_title(f"{name}, gamma mode k = {k}: certified t (green) within the box (grey)")
+        ax.set_title(f"{name}, {family} mode k = {k}: certified t (green) within the box (grey)")
         data = figure_bytes(fig, fmt)
     write_atomic_bytes(out, data)
     return data

@@ -1,8 +1,9 @@
 """Replay of a family certificate (schema ``certify-family/1``, :mod:`certify.family`): the family S_t of a
-scheme S whose gammas move along one symmetric Fourier mode k, gamma_j + t cos(2 pi k (j - 1) / N)
+scheme S whose gammas (kind ``gamma-mode``) or betas (``beta-mode``) move along one symmetric Fourier mode k
 (:func:`certify.model.family.mode_definition`), at one valence N, on a box [a, b] of t.
 
-What is replayed, and why it proves the recorded verdicts (docs/families.md):
+What is replayed, and why it proves the recorded verdicts (docs/families.md), for a gamma mode (a beta
+mode: steps 1-2, then :func:`_couplings` in place of 3-6):
 
 1. the embedded valence certificate of S at N replays (:func:`certify.check.verify.verify_content`) and
    says certified;
