@@ -18,7 +18,7 @@ from fractions import Fraction
 
 from .family import DEFAULT_RESOLUTION, FamilyError, _show, analyse, family_certificate
 
-__all__ = ["family_main", "parse_box"]
+__all__ = ["family_main", "parse_box", "family_file", "is_family_file", "run_family_file"]
 
 DESCRIPTION = ("For the family S_t of a scheme whose gammas (or betas) move along one symmetric Fourier mode k "
                "(gamma_j + t cos(2 pi k (j - 1) / N)), prove per valence the exact t-interval of the box on which S_t "
@@ -49,6 +49,82 @@ def parse_box(text):
     if a > b:
         raise UsageError(f"--t: empty box {text[:40]!r} ({a} > {b})")
     return a, b
+
+
+_FAMILY_KEYS = {"base", "weights", "mode", "t", "resolution"}
+_TOP_KEYS = {"format", "name", "title", "family"}
+
+
+def is_family_file(text):
+    """True if ``text`` (a --scheme argument) names a .toml file with a [family] table."""
+    import tomllib
+    from pathlib import Path
+    path = Path(text)
+    if path.suffix != ".toml" or not path.is_file():
+        return False
+    try:
+        return "family" in tomllib.loads(path.read_bytes()[:1 << 20].decode("utf-8", "replace"))
+    except tomllib.TOMLDecodeError:
+        return False
+
+
+def family_file(text):
+    """(base scheme, weights moved, mode k, box, resolution) from a family file:
+
+        format = 1
+        name = "nr-gamma-mode2"
+        [family]
+        base = "novara-romani"        # a scheme name, or a path relative to this file
+        weights = "gamma"             # or "beta"
+        mode = 2
+        t = ["-1/4", "1/32"]
+        resolution = "1/1048576"      # optional: the widest undecided segment
+
+    Raises UsageError with a one-line message for anything else."""
+    import tomllib
+    from pathlib import Path
+    from .model.scheme import MAX_SCHEME_BYTES, load_scheme
+    path = Path(text)
+    raw = path.read_bytes()[:MAX_SCHEME_BYTES + 1]
+    if len(raw) > MAX_SCHEME_BYTES:
+        raise UsageError(f"{path}: larger than {MAX_SCHEME_BYTES} bytes")
+    try:
+        data = tomllib.loads(raw.decode("utf-8"))
+    except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:
+        raise UsageError(f"{path}: not a valid TOML family file ({str(exc)[:80]})") from None
+    fam = data.get("family")
+    extra = sorted(set(data) - _TOP_KEYS) + sorted(set(fam) - _FAMILY_KEYS if isinstance(fam, dict) else [])
+    if data.get("format") != 1 or not isinstance(fam, dict) or extra:
+        raise UsageError(f"{path}: a family file has format = 1 and a [family] table with {sorted(_FAMILY_KEYS)}"
+                         + (f" (unknown: {extra[:4]})" if extra else ""))
+    if fam.get("weights", "gamma") not in ("gamma", "beta"):
+        raise UsageError(f"{path}: [family] weights must be \"gamma\" or \"beta\"")
+    if type(fam.get("mode")) is not int or fam["mode"] < 2:
+        raise UsageError(f"{path}: [family] mode must be an integer >= 2")
+    t = fam.get("t")
+    if not (isinstance(t, list) and len(t) == 2 and all(isinstance(x, str) for x in t)):
+        raise UsageError(f"{path}: [family] t must be two rationals as strings, [\"a\", \"b\"]")
+    box = parse_box(f"{t[0]}..{t[1]}")
+    resolution = _resolution(fam.get("resolution", str(DEFAULT_RESOLUTION)))
+    base = fam.get("base")
+    if not isinstance(base, str) or not base:
+        raise UsageError(f"{path}: [family] base must name a scheme")
+    relative = path.parent / base
+    return load_scheme(str(relative) if relative.suffix == ".toml" else base), fam.get("weights", "gamma"), \
+        fam["mode"], box, resolution
+
+
+def run_family_file(args, out=None):
+    """``certify --scheme family.toml --N ...``: as ``certify family`` with the file's base, weights, mode and
+    box, writing the family certificates to --out (families/<folder>/NXXX.json)."""
+    from .cli import parse_valences
+    out = sys.stdout if out is None else out
+    scheme, weights, k, box, resolution = family_file(args.scheme)
+    results = [analyse(scheme, k, box, N, args.max_depth, weights) for N in parse_valences(args.N)]
+    for r in results:
+        print(json.dumps(_json(r)) if args.json else r.line(), file=out)
+    bad = _write(results, args.out, resolution, out)
+    return 1 if bad or any(r.why for r in results) else 0
 
 
 def _parser():

@@ -179,3 +179,38 @@ def test_beta_mode_weights_are_symmetric_about_three_halves():
     assert d == [t * (F.cos_turns(Fr(k * (j - 1), N)) + F.cos_turns(Fr(k * (j - 2), N))) for j in range(1, N + 1)]
     assert all(d[j - 1] == d[(3 - j - 1) % N] for j in range(1, N + 1))
     assert w1.values["gamma"] == w0.values["gamma"]
+
+
+def _main(*args):
+    import subprocess
+    import sys
+    return subprocess.run([sys.executable, "-m", "certify.cli", *args], capture_output=True, text=True)
+
+
+def test_a_family_file_as_scheme(tmp_path):
+    """certify --scheme FAMILY.toml --N ... analyses the family and writes its certificates (the archived
+    showcase's bytes); malformed family files are one-line errors with exit 2 and nothing written."""
+    from pathlib import Path
+    root = Path(__file__).resolve().parent.parent
+    r = _main("--scheme", str(root / "schemes" / "families" / "novara-romani-gamma-mode2.toml"), "--N", "5",
+              "--out", str(tmp_path / "out"))
+    assert r.returncode == 0, r.stderr
+    written = tmp_path / "out" / "families" / "novara-romani-mode2" / "N005.json"
+    assert written.read_bytes() == (root / "certificates" / "families" / "novara-romani-mode2" / "N005.json").read_bytes()
+    r = _main("--scheme", str(root / "schemes" / "families" / "novara-romani-beta-mode2.toml"), "--N", "7",
+              "--out", str(tmp_path / "out"))
+    assert r.returncode == 0 and "certified for every t of the box [-10, 10]" in r.stdout
+    good = (root / "schemes" / "families" / "novara-romani-gamma-mode2.toml").read_text()
+    for edit, message in [(("weights = \"gamma\"", "weights = \"alpha\""), "[family] weights must be"),
+                          (("mode = 2", "mode = 1"), "[family] mode must be an integer >= 2"),
+                          (('t = ["-1/4", "1/32"]', 't = ["-1/4"]'), "[family] t must be two rationals"),
+                          (('t = ["-1/4", "1/32"]', 't = ["x", "1"]'), "--t: cannot read"),
+                          (("format = 1", "format = 2"), "a family file has format = 1"),
+                          (("mode = 2", "mode = 2\nextra = 1"), "(unknown: ['extra'])"),
+                          (('base = "novara-romani"', 'base = "nope"'), "nope.toml: cannot read scheme file")]:
+        bad = tmp_path / "bad.toml"
+        bad.write_text(good.replace(*edit))
+        out = tmp_path / f"out-{len(message)}"
+        r = _main("--scheme", str(bad), "--N", "5", "--out", str(out))
+        assert r.returncode == 2 and r.stderr.count("\n") == 1 and message in r.stderr, (edit, r.stderr)
+        assert not out.exists()
