@@ -59,12 +59,14 @@ def is_family_file(text):
     """True if ``text`` (a --scheme argument) names a .toml file with a [family] table."""
     import tomllib
     from pathlib import Path
+    from .model.scheme import MAX_SCHEME_BYTES
     path = Path(text)
-    if path.suffix != ".toml" or not path.is_file():
-        return False
     try:
-        return "family" in tomllib.loads(path.read_bytes()[:1 << 20].decode("utf-8", "replace"))
-    except tomllib.TOMLDecodeError:
+        if path.suffix != ".toml" or not path.is_file() or path.stat().st_size > MAX_SCHEME_BYTES:
+            return False                      # load_scheme says what is wrong with it
+        with path.open("rb") as handle:
+            return "family" in tomllib.loads(handle.read(MAX_SCHEME_BYTES).decode("utf-8"))
+    except (OSError, ValueError, RecursionError):     # TOMLDecodeError, UnicodeDecodeError, huge integers
         return False
 
 
@@ -90,7 +92,7 @@ def family_file(text):
         raise UsageError(f"{path}: larger than {MAX_SCHEME_BYTES} bytes")
     try:
         data = tomllib.loads(raw.decode("utf-8"))
-    except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:
+    except (ValueError, RecursionError) as exc:      # TOMLDecodeError, UnicodeDecodeError, huge integers
         raise UsageError(f"{path}: not a valid TOML family file ({str(exc)[:80]})") from None
     fam = data.get("family")
     extra = sorted(set(data) - _TOP_KEYS) + sorted(set(fam) - _FAMILY_KEYS if isinstance(fam, dict) else [])

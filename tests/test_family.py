@@ -214,3 +214,14 @@ def test_a_family_file_as_scheme(tmp_path):
         r = _main("--scheme", str(bad), "--N", "5", "--out", str(out))
         assert r.returncode == 2 and r.stderr.count("\n") == 1 and message in r.stderr, (edit, r.stderr)
         assert not out.exists()
+
+
+def test_hostile_family_files(tmp_path):
+    """A family file with a 5000-digit integer, deep nesting, or not UTF-8: one-line errors, exit 2."""
+    head = 'format = 1\nname = "x"\n[family]\nbase = "novara-romani"\nweights = "gamma"\nt = ["0", "1"]\n'
+    for body, what in ((head + "mode = " + "9" * 5000 + "\n", "digits"), (head + "mode = 2\nx = " + "[" * 3000 + "]" * 3000 + "\n", "nest"),
+                       (head.encode() + b"mode = 2\n# \xff\n", "utf8")):
+        bad = tmp_path / f"{what}.toml"
+        (bad.write_bytes if isinstance(body, bytes) else bad.write_text)(body)
+        r = _main("--scheme", str(bad), "--N", "5", "--out", str(tmp_path / "out"))
+        assert r.returncode == 2 and "Traceback" not in r.stderr and r.stderr.count("\n") == 1, (what, r.stderr)
