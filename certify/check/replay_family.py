@@ -8,6 +8,8 @@ mode: steps 1-2, then :func:`_couplings` in place of 3-6):
 1. the embedded valence certificate of S at N replays (:func:`certify.check.verify.verify_content`) and
    says certified;
 2. S_1 is real and reflection-symmetric, in the field of S (so is every S_t: its weights are affine in t);
+   Conditions 1-3 of S_t are those of S by the mode's form (it leaves alpha alone and has no nu = 0 part,
+   2 <= k < N/2), and the embedded certificate proves them for S;
 3. every Fourier block of S_1 other than k, N - k equals S's entry by entry; blocks k and N - k differ in
    the recorded diagonal entry (i, i) only, by the recorded rational s > 0 (blocks are linear in the
    weights, so block_nu(S_t) = block_nu(S) + t (block_nu(S_1) - block_nu(S)) for every t);
