@@ -139,8 +139,8 @@ def test_segment_points_as_ordinary_schemes(N):
 
 
 def test_verify_places_family_certificates(tmp_path, capsys):
-    """certify verify dispatches families/<name>/NXXX.json to the family replay; a family certificate under
-    another name or N, a valence certificate in a families folder and a family certificate outside one fail."""
+    """certify verify replays a family certificate (by its schema) with the family replay; one under another
+    name or N or outside a families folder, and a valence certificate in a family's folder, fail."""
     fam = tmp_path / "families" / "novara-romani-mode2"
     fam.mkdir(parents=True)
     shutil.copy(SHOWCASE / "N007.json", fam / "N007.json")
@@ -156,10 +156,10 @@ def test_verify_places_family_certificates(tmp_path, capsys):
     shutil.copy(SHOWCASE / "N007.json", loose / "N007.json")
     assert verify_paths([str(tmp_path)]) == 1
     out = capsys.readouterr().out
-    assert "not where the family novara-romani-mode2 N=7 belongs" in out
-    assert "not where the family novara-romani-mode2 N=5 belongs" in out
-    assert "FAIL family novara-romani-mode2 N=5" in out and "unknown schema 'certify-certificate/1'" in out
-    assert "unknown schema 'certify-family/1' (expected certify-certificate/1)" in out
+    assert out.count("not where the family novara-romani-mode2 N=7 belongs") == 2        # N006.json, and loose
+    assert "not where the family novara-romani-mode2 N=5 belongs" in out                 # under mode3/
+    assert ("N005.json: a certificate of scheme 'novara-romani' must be in a folder named novara-romani/ "
+            "(found in novara-romani-mode2/)") in out                                   # a valence one among them
     assert "1 of 5 certificates verified" in out
 
 

@@ -399,10 +399,10 @@ def _verify_one(task):
     path, schemes_dir, verbose, scheme_file, strict = task
     if Path(path).name == THRESHOLD_FILE:
         return _verify_threshold_one(path)
-    if Path(path).parent.parent.name == FAMILIES_DIR:
-        return _verify_family_one(path)
     lines = []
     res, why = try_verify(path, schemes_dir, lines.append if verbose else None, scheme_file, strict)
+    if res is None and why == _FAMILY_SCHEMA_MESSAGE:     # a family certificate: its own replay, its own place
+        return _verify_family_one(path)
     if res is None:
         return False, [f"FAIL {_who(path)}{path}: {why}"]
     s = res.summary
@@ -419,12 +419,14 @@ def _verify_threshold_one(path):
 
 
 def _verify_family_one(path):
-    """(ok, [line]) for a family certificate (<dir>/families/<name>/NXXX.json), fail closed."""
+    """(ok, [line]) for a family certificate (schema certify-family/1), fail closed; it must lie at
+    <dir>/families/<scheme>-mode<k>/NXXX.json (beta: <scheme>-beta-mode<k>)."""
     from .replay_family import verify_family_file
     res, why = _fail_closed(verify_family_file, path)
     if res is None:
         return False, [f"FAIL family {_who(path)}{path}: {why}"]
-    if Path(path).parent.name != res.folder or Path(path).name != f"N{res.N:03d}.json":
+    p = Path(path)
+    if p.parent.parent.name != FAMILIES_DIR or p.parent.name != res.folder or p.name != f"N{res.N:03d}.json":
         return False, [f"FAIL family {_who(path)}{path}: the file is not where the family {res.folder} "
                        f"N={res.N} belongs ({FAMILIES_DIR}/{res.folder}/N{res.N:03d}.json)"]
     return True, [f"OK   {res.line().removeprefix('OK ')} {path}"]
@@ -446,6 +448,7 @@ def _size(path):
 
 THRESHOLD_FILE = "threshold.json"   # the Condition 4.a threshold certificate (certify.check.replay_threshold)
 FAMILIES_DIR = "families"           # <dir>/families/<scheme>-mode<k>/NXXX.json: family certificates (replay_family)
+_FAMILY_SCHEMA_MESSAGE = "unknown schema 'certify-family/1' (expected certify-certificate/1)"   # envelope's words
 
 
 def collect(paths):
