@@ -446,3 +446,19 @@ def test_couplings_step_on_made_up_blocks(monkeypatch, moved, message):
     with pytest.raises(CheckFailure) as info:
         RF._couplings(c, "w0", "w1", 7, 2, (Fr(-10), Fr(10)))
     assert str(info.value) == "block 3 moves with t"
+
+
+def test_a_forged_family_certificate_in_place_fails_the_run(tmp_path, capsys):
+    """A family certificate in its place whose content is edited and re-hashed: a FAIL line naming the family
+    folder, N and the reason, and exit status 1 (kills _verify_family_one 7, 8 of run 8e)."""
+    fam = tmp_path / "families" / "novara-romani-mode2"
+    fam.mkdir(parents=True)
+    doc = json.loads((SHOWCASE / "N007.json").read_text())
+    doc["certificate"]["moved"]["s"] = "7/3"
+    doc["content_sha256"] = content_hash(doc["certificate"])
+    path = fam / "N007.json"
+    path.write_text(json.dumps(doc))
+    assert verify_paths([str(tmp_path)]) == 1
+    assert capsys.readouterr().out.splitlines() == [
+        f"FAIL family novara-romani-mode2 N=7 {path}: block 2: entry (2, 2) does not move by s",
+        "0 of 1 certificates verified"]
