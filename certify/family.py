@@ -49,7 +49,7 @@ from .model.scheme import SchemeError, scheme_from_data
 from .spectrum import charpoly
 
 __all__ = ["FamilyError", "FamilyResult", "mode_scheme", "analyse", "format_results", "quartic", "segments",
-           "family_certificate", "SCHEMA", "DEFAULT_RESOLUTION"]
+           "family_certificate", "show_number", "approx_draw_family", "SCHEMA", "DEFAULT_RESOLUTION"]
 
 
 class FamilyError(ValueError):
@@ -99,7 +99,8 @@ class FamilyResult:
         if self.family == "beta":
             return (f"{head}: certified for every t of the {box} (only entries between pieces of blocks {self.k} "
                     f"and {self.N - self.k} move: no eigenvalue depends on t)")
-        ends = "; ".join(f"{side} end {_show(v)}: {cond}, {_MEANING[cond]}" for side, (cond, v) in self.ends.items())
+        ends = "; ".join(f"{side} end {show_number(v)}: {cond}, {_MEANING[cond]}"
+                         for side, (cond, v) in self.ends.items())
         if self.certified is None:
             return f"{head}: certified for no t of the {box} ({ends})"
         lo, hi, lo_closed, hi_closed = self.certified
@@ -115,11 +116,11 @@ _MEANING = {"a4": "a root lambda = 1/4 (still certified at the end)",
 def _short(v):
     """12 significant digits of an irrational end, exactly a rational one."""
     if isinstance(v, Fraction) or (hasattr(v, "is_rational") and v.is_rational()):
-        return _show(v)
+        return show_number(v)
     return _ball(v).mid().str(12, radius=False)
 
 
-def _show(v):
+def show_number(v):
     """A Fraction or rational field element exactly; an irrational exact end as its value to 12 digits
     with the field it is exact in; an Arb ball with its radius."""
     if isinstance(v, Fraction):
@@ -215,7 +216,7 @@ def _sign(x, y):
             return 1
         if d < 0:
             return -1
-        raise FamilyError(f"an end of the t-interval is not separated from {_show(y)} at 128 bits")
+        raise FamilyError(f"an end of the t-interval is not separated from {show_number(y)} at 128 bits")
     d = x - y
     return d.sign() if hasattr(d, "sign") else (d > 0) - (d < 0)
 
@@ -283,7 +284,8 @@ def analyse(scheme, k, box, N, max_depth=10, family="gamma"):
     interval = c_interval(c)
     out.ends = {side: _t_end(interval[side], C[k], s) for side in ("lower", "upper")}
     if {out.ends["lower"][0], out.ends["upper"][0]} & {"a1", "a3"}:
-        raise FamilyError(f"an end of the C-interval at c_{k} is the root of a1 or a3, which this module does not handle")
+        raise FamilyError(f"an end of the C-interval at c_{k} is the root of a1 or a3, "
+                          "which this module does not handle")
     out.certified = _clip(out.ends, box)
     return out
 

@@ -1,7 +1,9 @@
-"""``certify family --scheme NAME --mode K --t A..B --N LIST``: the first family class (certify.family).
+"""``certify family --scheme NAME --mode K --t A..B --N LIST [--family gamma|beta]``: scheme families
+(certify.family); also ``certify --scheme FAMILY.toml --N LIST`` for a family file (:func:`family_file`).
 
 Per valence, one line: the exact t-interval of the box on which S_t (every gamma_j plus
-t cos(2 pi k (j - 1) / N)) stays certified, with the nature of each end, or why the theorem does not apply.
+t cos(2 pi k (j - 1) / N); or every beta_j plus t (cos(2 pi k (j - 1) / N) + cos(2 pi k (j - 2) / N))) stays
+certified, with the nature of each end, or why the theorem does not apply.
 With ``--out DIR`` each analysed valence is also written as a family certificate,
 ``DIR/families/<scheme>-mode<k>/NXXX.json`` (schema ``certify-family/1``: the box as consecutive segments
 "certified", "fails" and "undecided" (at most ``--resolution`` wide), with the scheme's own valence
@@ -16,7 +18,7 @@ import re
 import sys
 from fractions import Fraction
 
-from .family import DEFAULT_RESOLUTION, FamilyError, _show, analyse, family_certificate
+from .family import DEFAULT_RESOLUTION, FamilyError, analyse, family_certificate, show_number
 
 __all__ = ["family_main", "parse_box", "family_file", "is_family_file", "run_family_file"]
 
@@ -185,9 +187,9 @@ def _write(results, out_dir, resolution, out):
 def _json(r):
     out = {"N": r.N, "k": r.k, "family": r.family, "box": [str(r.box[0]), str(r.box[1])], "why": r.why}
     if not r.why:
-        out["ends"] = {side: {"condition": cond, "t": _show(v)} for side, (cond, v) in r.ends.items()}
+        out["ends"] = {side: {"condition": cond, "t": show_number(v)} for side, (cond, v) in r.ends.items()}
         out["certified"] = None if r.certified is None else {
-            "lo": _show(r.certified[0]), "hi": _show(r.certified[1]), "lo_closed": r.certified[2],
+            "lo": show_number(r.certified[0]), "hi": show_number(r.certified[1]), "lo_closed": r.certified[2],
             "hi_closed": r.certified[3]}
     return out
 

@@ -202,10 +202,12 @@ def _segments(content, box, resolution, conds, c, C0, s):
         p, q = _t(seg["from"], f"{what} from"), _t(seg["to"], f"{what} to")
         expect(p == at and p <= q, f"{what}: [{p}, {q}] does not continue the segments at {at}")
         if verdict == "certified":
-            expect(_admissible(conds, c, C0, s, p) and _admissible(conds, c, C0, s, q), f"{what}: not admissible at an end")
+            expect(_admissible(conds, c, C0, s, p) and _admissible(conds, c, C0, s, q),
+                   f"{what}: not admissible at an end")
         elif verdict == "fails":
             w = _t(seg["witness"], f"{what} witness")
-            expect(not p <= w <= q and _admissible(conds, c, C0, s, w), f"{what}: the witness is not an admissible t outside")
+            expect(not p <= w <= q and _admissible(conds, c, C0, s, w),
+                   f"{what}: the witness is not an admissible t outside")
             near = q if w > q else p
             expect(not _admissible(conds, c, C0, s, near), f"{what}: admissible at its end {near}")
             signs = {_sign(_value(conds["a4"], c, C0 + s * x), f"{what}: a4") for x in (p, q)}
