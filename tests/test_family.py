@@ -1,18 +1,21 @@
-"""Scheme families, first class (certify.family): one symmetric Fourier mode of the gammas.
+"""Scheme families (certify.family): one symmetric Fourier mode of the gammas or the betas.
 
-The theorem of certify/family.py is tested against ordinary certification: points inside the
+The theorems of certify/family.py are tested against ordinary certification: points inside the
 certified t-interval, taken as ordinary schemes, certify; points outside fail bounded_curvature_spectrum;
-at an a4 end (a root lambda = 1/4) the scheme still certifies.
+at an a4 end (a root lambda = 1/4) the scheme still certifies; random t (hypothesis) agree; beta modes
+certify at far-off t; the command line and family files give one-line errors for bad input.
 """
 
 import json
 from fractions import Fraction as Fr
 
 import pytest
+from hypothesis import given, settings, strategies as st
 
 from certify.api import certify_valence
 from certify.condition4 import admissible
-from certify.family import FamilyError, _ball, analyse, mode_scheme, quartic
+from certify.check.replay_family import verify_family_content
+from certify.family import FamilyError, _ball, analyse, family_certificate, mode_scheme, quartic
 from certify.model.blocks import fourier_sums
 from certify.model.scheme import load_scheme
 from helpers import write_variant
@@ -225,3 +228,24 @@ def test_hostile_family_files(tmp_path):
         (bad.write_bytes if isinstance(body, bytes) else bad.write_text)(body)
         r = _main("--scheme", str(bad), "--N", "5", "--out", str(tmp_path / "out"))
         assert r.returncode == 2 and "Traceback" not in r.stderr and r.stderr.count("\n") == 1, (what, r.stderr)
+
+
+
+@settings(max_examples=12, deadline=None)
+@given(N=st.sampled_from([5, 6, 7, 8]), t=st.fractions(min_value=Fr(-3, 10), max_value=Fr(3, 100), max_denominator=4096))
+def test_the_theorem_agrees_with_ordinary_certification(N, t):
+    """For random rational t, the family's verdict (t in the certified interval, Novara-Romani mode 2) is the
+    ordinary certification of S_t (its own spectrum, Condition 5.a and Jacobian, computed from scratch)."""
+    r = analyse(NR, 2, (t, t), N)
+    assert r.why == ""
+    assert certify_valence(mode_scheme(NR, 2, t), N).certified is (r.certified is not None)
+
+
+@settings(max_examples=8, deadline=None)
+@given(N=st.sampled_from([5, 7, 9]), a=st.fractions(min_value=Fr(-1, 2), max_value=Fr(1, 16), max_denominator=256),
+       w=st.fractions(min_value=Fr(0), max_value=Fr(1, 2), max_denominator=256))
+def test_random_boxes_give_certificates_the_checker_replays(N, a, w):
+    """The producer's segments for random boxes replay in the checker, and cover the box."""
+    content = json.loads(json.dumps(family_certificate(analyse(NR, 2, (a, a + w), N), Fr(1, 2 ** 12))))
+    segs = verify_family_content(content).segments
+    assert segs[0][0] == a and segs[-1][1] == a + w
