@@ -298,32 +298,45 @@ def format_results(results):
 
 SCHEMA = "certify-family/1"
 DEFAULT_RESOLUTION = Fraction(1, 2 ** 20)
+MIN_RESOLUTION = Fraction(1, 2 ** 96)    # the finest --resolution (bisections of at most about 100 steps)
 
 
-def _grid(x, step, up):
-    """A grid point m * step near x (rounded up or down from x, or from the float nearest x when x is not
-    a Fraction): a starting guess only, which :func:`_boundary_points` corrects by exact decisions."""
-    v = x if isinstance(x, Fraction) else Fraction(float(_ball(x).mid()))
+def _outside(x, step, up):
+    """A grid point m * step strictly beyond the end x (above it if ``up``, else below): from an exact x
+    (a Fraction or a field element, via a 128-bit enclosure) or an Arb ball, one step past its ends."""
+    ball = _ball(x)
+    man, exp = (ball.upper() if up else ball.lower()).man_exp()
+    v = Fraction(int(man)) * Fraction(2) ** int(exp)
     m = v / step
-    return (-(-m.numerator // m.denominator) if up else m.numerator // m.denominator) * step
+    m = -(-m.numerator // m.denominator) + 1 if up else m.numerator // m.denominator - 1
+    return m * step
+
+
+def _bisect(good, bad, step, ok):
+    """(good', bad') on the grid ``step`` with |good' - bad'| = step, ok(good') and not ok(bad'), from grid
+    points good (ok) and bad (not ok), by exact decisions: at most log2(|good - bad| / step) + 1 of them."""
+    if not ok(good) or ok(bad):
+        raise FamilyError("the admissible t do not bracket an end here (a producer bug)")
+    while abs(good - bad) > step:
+        n = (good + bad) / 2 / step
+        mid = (n.numerator // n.denominator) * step
+        mid = mid if mid not in (good, bad) else mid + step
+        good, bad = (mid, bad) if ok(mid) else (good, mid)
+    return good, bad
 
 
 def _boundary_points(r, step):
     """(y_lo, x_lo, x_hi, y_hi): rationals on the grid ``step`` with x_lo, x_hi admissible and y_lo, y_hi not
-    (decided exactly), y_lo < x_lo <= x_hi < y_hi, x_lo - y_lo = y_hi - x_hi = step."""
+    (decided exactly), y_lo < x_lo <= x_hi < y_hi, x_lo - y_lo = y_hi - x_hi = step: bisections from t = 0
+    (admissible: S itself) to grid points beyond each end's enclosure (not admissible)."""
+    if step < MIN_RESOLUTION:
+        raise FamilyError(f"resolution {step} is finer than {MIN_RESOLUTION}")
+
     def ok(t):
         return admissible(r.c, r.C + r.s * t)
-    x_lo = _grid(r.ends["lower"][1], step, True)
-    while not ok(x_lo):
-        x_lo += step
-    while ok(x_lo - step):
-        x_lo -= step
-    x_hi = _grid(r.ends["upper"][1], step, False)
-    while not ok(x_hi):
-        x_hi -= step
-    while ok(x_hi + step):
-        x_hi += step
-    return x_lo - step, x_lo, x_hi, x_hi + step
+    x_lo, y_lo = _bisect(Fraction(0), _outside(r.ends["lower"][1], step, False), step, ok)
+    x_hi, y_hi = _bisect(Fraction(0), _outside(r.ends["upper"][1], step, True), step, ok)
+    return y_lo, x_lo, x_hi, y_hi
 
 
 def segments(r, step=DEFAULT_RESOLUTION):

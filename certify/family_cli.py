@@ -18,7 +18,7 @@ import re
 import sys
 from fractions import Fraction
 
-from .family import DEFAULT_RESOLUTION, FamilyError, analyse, family_certificate, show_number
+from .family import DEFAULT_RESOLUTION, MIN_RESOLUTION, FamilyError, analyse, family_certificate, show_number
 
 __all__ = ["family_main", "parse_box", "family_file", "is_family_file", "run_family_file"]
 
@@ -155,8 +155,8 @@ def _resolution(text):
         r = Fraction(text)
     except (ValueError, ZeroDivisionError):
         raise UsageError(f"--resolution: cannot read {text[:40]!r}") from None
-    if not 0 < r <= 1 or len(str(r)) > 40:
-        raise UsageError("--resolution: use a rational in (0, 1] of at most 40 characters")
+    if not MIN_RESOLUTION <= r <= 1 or len(str(r)) > 40:
+        raise UsageError("--resolution: use a rational in [1/2^96, 1] of at most 40 characters")
     return r
 
 
@@ -232,6 +232,9 @@ def family_main(argv, out=None):
             bad = _write(results, args.out, resolution, out)
         except OSError as exc:
             print(f"certify: error: {exc.filename or args.out}: {exc.strerror or exc}", file=sys.stderr)
+            return 2
+        except FamilyError as exc:
+            print(f"certify: error: {exc}", file=sys.stderr)
             return 2
     return 1 if bad or any(r.why for r in results) else 0
 

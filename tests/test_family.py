@@ -249,3 +249,18 @@ def test_random_boxes_give_certificates_the_checker_replays(N, a, w):
     content = json.loads(json.dumps(family_certificate(analyse(NR, 2, (a, a + w), N), Fr(1, 2 ** 12))))
     segs = verify_family_content(content).segments
     assert segs[0][0] == a and segs[-1][1] == a + w
+
+
+def test_resolution_bounds_and_fine_resolutions(tmp_path):
+    """--resolution finer than 2^-96 is refused in one line; 10^-27 is reached by bisection in bounded time
+    and the certificate replays (its undecided segments at most 10^-27 wide)."""
+    r = _run("--scheme", "novara-romani", "--mode", "2", "--t=-1/4..1/32", "--N", "7", "--resolution", "1/10" + "0" * 30)
+    assert r.returncode == 2 and r.stderr.startswith("certify: error: --resolution: use a rational in [1/2^96")
+    out = tmp_path / "fine"
+    r = _run("--scheme", "novara-romani", "--mode", "2", "--t=-1/4..1/32", "--N", "7", "--out", str(out),
+             "--resolution", "1/1" + "0" * 27)
+    assert r.returncode == 0, r.stderr
+    content = json.loads((out / "families" / "novara-romani-mode2" / "N007.json").read_text())["certificate"]
+    segs = verify_family_content(content).segments
+    assert [v for _, _, v in segs] == ["fails", "undecided", "certified", "undecided", "fails"]
+    assert all(q - p <= Fr(1, 10 ** 27) for p, q, v in segs if v == "undecided")
