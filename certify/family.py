@@ -49,7 +49,7 @@ from .model.scheme import SchemeError, scheme_from_data
 from .spectrum import charpoly
 
 __all__ = ["FamilyError", "FamilyResult", "mode_scheme", "analyse", "format_results", "quartic", "segments",
-           "family_certificate", "show_number", "approx_draw_family", "SCHEMA", "DEFAULT_RESOLUTION"]
+           "family_certificate", "show_number", "approx_draw_family", "common_interval", "SCHEMA", "DEFAULT_RESOLUTION"]
 
 
 class FamilyError(ValueError):
@@ -217,6 +217,8 @@ def _sign(x, y):
         if d < 0:
             return -1
         raise FamilyError(f"an end of the t-interval is not separated from {show_number(y)} at 128 bits")
+    if hasattr(x, "field") and hasattr(y, "field") and x.field is not y.field:
+        return _cross_sign(x, y)
     d = x - y
     return d.sign() if hasattr(d, "sign") else (d > 0) - (d < 0)
 
@@ -292,6 +294,48 @@ def analyse(scheme, k, box, N, max_depth=10, family="gamma"):
 
 def format_results(results):
     return "\n".join(r.line() for r in results)
+
+
+def common_interval(results):
+    """The t certified at every valence of ``results`` (all analysed, all gamma or all beta): the
+    intersection of their sets, (lo, hi, lo_closed, hi_closed, N of lo, N of hi), or None if it is empty;
+    the ends of different valences lie in different fields, so they are compared by 128-bit enclosures
+    (FamilyError if two of them are too close to order)."""
+    if not results or any(r.why for r in results) or any(r.certified is None for r in results):
+        return None
+    lo = max(results, key=lambda r: _Key(r.certified[0], not r.certified[2]))
+    hi = min(results, key=lambda r: _Key(r.certified[1], r.certified[3]))
+    (a, a_closed), (b, b_closed) = (lo.certified[0], lo.certified[2]), (hi.certified[1], hi.certified[3])
+    order = _sign(a, b)
+    if order > 0 or (order == 0 and not (a_closed and b_closed)):
+        return None
+    return a, b, a_closed, b_closed, lo.N, hi.N
+
+
+class _Key:
+    """An end (exact or a ball) with a tie-break flag, ordered by :func:`_sign` (exact where both ends are
+    in one field or rational, else by enclosures)."""
+
+    def __init__(self, v, flag):
+        self.v, self.flag = v, flag
+
+    def __lt__(self, other):
+        d = _cross_sign(self.v, other.v)
+        return d < 0 or (d == 0 and self.flag < other.flag)
+
+
+def _cross_sign(x, y):
+    """The sign of x - y for ends that may lie in different cyclotomic fields: exact when comparable
+    (Fractions, or elements of one field), else by 128-bit enclosures."""
+    same = not (hasattr(x, "field") and hasattr(y, "field")) or x.field is y.field
+    if same and not (isinstance(x, flint.arb) or isinstance(y, flint.arb)):
+        return _sign(x, y)
+    d = _ball(x) - _ball(y)
+    if d > 0:
+        return 1
+    if d < 0:
+        return -1
+    raise FamilyError("two ends of different valences are too close to order at 128 bits")
 
 
 # ------------------------------------------------------------------ the family certificate (certify-family/1)

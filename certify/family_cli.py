@@ -18,7 +18,7 @@ import re
 import sys
 from fractions import Fraction
 
-from .family import DEFAULT_RESOLUTION, MIN_RESOLUTION, FamilyError, analyse, family_certificate, show_number
+from .family import DEFAULT_RESOLUTION, MIN_RESOLUTION, FamilyError, _short, analyse, family_certificate, show_number
 
 __all__ = ["family_main", "parse_box", "family_file", "is_family_file", "run_family_file"]
 
@@ -184,6 +184,24 @@ def _write(results, out_dir, resolution, out):
     return bad
 
 
+def _common_line(results):
+    """One line: the t certified at every valence asked for (certify.family.common_interval)."""
+    from .family import common_interval
+    from .valences import show_valences
+    Ns = f"N = {show_valences([r.N for r in results])}"
+    if any(r.why for r in results):
+        return f"all valences ({Ns}): not every valence was analysed"
+    try:
+        common = common_interval(results)
+    except FamilyError as exc:
+        return f"all valences ({Ns}): {exc}"
+    if common is None:
+        return f"all valences ({Ns}): no t of the box is certified at every valence"
+    a, b, a_closed, b_closed, Na, Nb = common
+    return (f"all valences ({Ns}): certified at every valence exactly for t in {'[' if a_closed else '('}"
+            f"{_short(a)}, {_short(b)}{']' if b_closed else ')'} (the lower end from N={Na}, the upper from N={Nb})")
+
+
 def _json(r):
     out = {"N": r.N, "k": r.k, "family": r.family, "box": [str(r.box[0]), str(r.box[1])], "why": r.why}
     if not r.why:
@@ -214,6 +232,8 @@ def family_main(argv, out=None):
         return 2
     for r in results:
         print(json.dumps(_json(r)) if args.json else r.line(), file=out)
+    if len(results) > 1 and not args.json:
+        print(_common_line(results), file=out)
     if args.figure is not None:
         from .family import approx_draw_family
         from .plot import MissingMatplotlib

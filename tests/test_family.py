@@ -264,3 +264,19 @@ def test_resolution_bounds_and_fine_resolutions(tmp_path):
     segs = verify_family_content(content).segments
     assert [v for _, _, v in segs] == ["fails", "undecided", "certified", "undecided", "fails"]
     assert all(q - p <= Fr(1, 10 ** 27) for p, q, v in segs if v == "undecided")
+
+
+def test_the_t_certified_at_every_valence():
+    """The intersection over N = 5..20 (Novara-Romani, mode 2): its lower end is N = 20's, its upper N = 5's
+    (exact ends of different fields, ordered by enclosures); a box certified nowhere at N = 7 gives None;
+    the command prints the summary line."""
+    from certify.family import common_interval
+    rs = [analyse(NR, 2, (Fr(-1, 4), Fr(1, 32)), N) for N in range(5, 21)]
+    lo, hi, lo_closed, hi_closed, N_lo, N_hi = common_interval(rs)
+    assert (N_lo, N_hi) == (20, 5) and lo is rs[-1].certified[0] and hi is rs[0].certified[1]
+    assert not lo_closed and hi_closed
+    assert common_interval([analyse(NR, 2, (Fr(1, 50), Fr(1, 10)), N) for N in (5, 7)]) is None
+    r = _run("--scheme", "novara-romani", "--mode", "2", "--t=-1/4..1/32", "--N", "5,7,20")
+    assert r.stdout.splitlines()[-1] == ("all valences (N = 5, 7, 20): certified at every valence exactly for t in "
+                                         "(-0.0669156350656, 0.00492929301276] (the lower end from N=20, the upper "
+                                         "from N=5)")
