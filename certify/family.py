@@ -132,17 +132,23 @@ def show_number(v):
     return f"{v.mid().str(12, radius=False)} (+- {v.rad().str(2, radius=False)})"
 
 
+def _moving_blocks(w0, w1, N, k):
+    """Yields (nu, block of S, block of S_1, the entries that differ) for nu = k, N - k, in the order of nu;
+    FamilyError when it reaches another block that differs (the theorem does not apply)."""
+    for nu in range(N):
+        b0, b1 = fourier_block(w0, nu), fourier_block(w1, nu)
+        diff = [(i, j) for i in range(b0.size()) for j in range(b0.size()) if b0.entry(i, j) != b1.entry(i, j)]
+        if nu in (k, N - k):
+            yield nu, b0, b1, diff
+        elif diff:
+            raise FamilyError(f"block {nu} changes with t (entries {diff[:3]})")
+
+
 def _block_difference(w0, w1, N, k):
     """Step 2: {nu: (i, block of S, block of S_1)} for nu = k, N - k, or raise FamilyError (the theorem does
     not apply)."""
     out = {}
-    for nu in range(N):
-        b0, b1 = fourier_block(w0, nu), fourier_block(w1, nu)
-        diff = [(i, j) for i in range(b0.size()) for j in range(b0.size()) if b0.entry(i, j) != b1.entry(i, j)]
-        if nu not in (k, N - k):
-            if diff:
-                raise FamilyError(f"block {nu} changes with t (entries {diff[:3]})")
-            continue
+    for nu, b0, b1, diff in _moving_blocks(w0, w1, N, k):
         if len(diff) != 1 or diff[0][0] != diff[0][1]:
             raise FamilyError(f"block {nu} changes in entries {diff[:4]}, not in one diagonal entry")
         i = diff[0][0]
@@ -165,13 +171,7 @@ def _beta_couplings(w0, w1, N, k):
     """For a beta mode: every block but k, N - k equals S's; in those two, every entry that moves joins two
     different pieces, and the pieces of S's block are also those of the graph of both blocks together, so
     (entries affine in t) every block(t) has S's pieces with S's diagonal blocks: no eigenvalue moves."""
-    for nu in range(N):
-        b0, b1 = fourier_block(w0, nu), fourier_block(w1, nu)
-        diff = [(i, j) for i in range(b0.size()) for j in range(b0.size()) if b0.entry(i, j) != b1.entry(i, j)]
-        if nu not in (k, N - k):
-            if diff:
-                raise FamilyError(f"block {nu} changes with t (entries {diff[:3]})")
-            continue
+    for nu, b0, b1, diff in _moving_blocks(w0, w1, N, k):
         pieces = dependency_pieces(b0)
         if sorted(dependency_pieces(_Support(b0, b1))) != sorted(pieces):        # the same pieces, any order
             raise FamilyError(f"block {nu}: the moving entries join pieces")
