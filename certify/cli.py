@@ -363,10 +363,11 @@ def run_valences(schemes, valences, out, jobs=1, max_depth=10, force=False, prog
 
 
 def run(args):
-    from .family_cli import UsageError as FamilyUsage, is_family_file, run_family_file
-    if args.scheme != "all" and is_family_file(args.scheme):          # a [family] file: certify.family
+    from .family_cli import UsageError as FamilyUsage, family_data, run_family_file
+    data = family_data(args.scheme) if args.scheme != "all" else None
+    if data is not None:                                              # a [family] file: certify.family
         try:
-            return run_family_file(args)
+            return run_family_file(args, data)
         except FamilyUsage as exc:
             raise UsageError(str(exc)) from None
     spec = check_available(parse_executor(args.executor, args.jobs))

@@ -20,7 +20,7 @@ from fractions import Fraction
 
 from .family import DEFAULT_RESOLUTION, MIN_RESOLUTION, FamilyError, _short, analyse, family_certificate, show_number
 
-__all__ = ["family_main", "parse_box", "family_file", "is_family_file", "run_family_file"]
+__all__ = ["family_main", "parse_box", "family_data", "family_file", "run_family_file"]
 
 DESCRIPTION = ("For the family S_t of a scheme whose gammas (or betas) move along one symmetric Fourier mode k "
                "(gamma_j + t cos(2 pi k (j - 1) / N)), prove per valence the exact t-interval of the box on which S_t "
@@ -57,23 +57,27 @@ _FAMILY_KEYS = {"base", "weights", "mode", "t", "resolution"}
 _TOP_KEYS = {"format", "name", "title", "family"}
 
 
-def is_family_file(text):
-    """True if ``text`` (a --scheme argument) names a .toml file with a [family] table."""
+def family_data(text):
+    """The parsed TOML of ``text`` (a --scheme argument) if it names a .toml file of at most
+    MAX_SCHEME_BYTES that parses and has a [family] table, else None (then it is read as a scheme file,
+    whose reader says what is wrong with it)."""
     import tomllib
     from pathlib import Path
     from .model.scheme import MAX_SCHEME_BYTES
     path = Path(text)
     try:
         if path.suffix != ".toml" or not path.is_file() or path.stat().st_size > MAX_SCHEME_BYTES:
-            return False                      # load_scheme says what is wrong with it
+            return None
         with path.open("rb") as handle:
-            return "family" in tomllib.loads(handle.read(MAX_SCHEME_BYTES).decode("utf-8"))
+            data = tomllib.loads(handle.read(MAX_SCHEME_BYTES).decode("utf-8"))
     except (OSError, ValueError, RecursionError):     # TOMLDecodeError, UnicodeDecodeError, huge integers
-        return False
+        return None
+    return data if "family" in data else None
 
 
-def family_file(text):
-    """(base scheme, weights moved, mode k, box, resolution) from a family file:
+def family_file(text, data):
+    """(base scheme, weights moved, mode k, box, resolution) from the parsed family file ``data``
+    (:func:`family_data`) read from the path ``text``:
 
         format = 1
         name = "nr-gamma-mode2"
@@ -85,17 +89,9 @@ def family_file(text):
         resolution = "1/1048576"      # optional: the widest undecided segment
 
     Raises UsageError with a one-line message for anything else."""
-    import tomllib
     from pathlib import Path
-    from .model.scheme import MAX_SCHEME_BYTES, load_scheme
+    from .model.scheme import load_scheme
     path = Path(text)
-    raw = path.read_bytes()[:MAX_SCHEME_BYTES + 1]
-    if len(raw) > MAX_SCHEME_BYTES:
-        raise UsageError(f"{path}: larger than {MAX_SCHEME_BYTES} bytes")
-    try:
-        data = tomllib.loads(raw.decode("utf-8"))
-    except (ValueError, RecursionError) as exc:      # TOMLDecodeError, UnicodeDecodeError, huge integers
-        raise UsageError(f"{path}: not a valid TOML family file ({str(exc)[:80]})") from None
     fam = data.get("family")
     extra = sorted(set(data) - _TOP_KEYS) + sorted(set(fam) - _FAMILY_KEYS if isinstance(fam, dict) else [])
     if data.get("format") != 1 or not isinstance(fam, dict) or extra:
@@ -118,12 +114,13 @@ def family_file(text):
         fam["mode"], box, resolution
 
 
-def run_family_file(args, out=None):
-    """``certify --scheme family.toml --N ...``: as ``certify family`` with the file's base, weights, mode and
-    box, writing the family certificates to --out (families/<folder>/NXXX.json)."""
+def run_family_file(args, data, out=None):
+    """``certify --scheme family.toml --N ...`` (``data``: the file parsed by :func:`family_data`): as
+    ``certify family`` with the file's base, weights, mode and box, writing the family certificates to
+    --out (families/<folder>/NXXX.json)."""
     from .cli import parse_valences
     out = sys.stdout if out is None else out
-    scheme, weights, k, box, resolution = family_file(args.scheme)
+    scheme, weights, k, box, resolution = family_file(args.scheme, data)
     results = [analyse(scheme, k, box, N, args.max_depth, weights) for N in parse_valences(args.N)]
     for r in results:
         print(json.dumps(_json(r)) if args.json else r.line(), file=out)
