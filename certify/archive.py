@@ -6,15 +6,16 @@ The index lists the certificates of the scheme folders a run wrote (``<out>/<sch
 never other files below ``--out``.
 """
 
+import json
 from pathlib import Path
 
 from .certificate import certificate_path, write_atomic_text
-from .check.envelope import read_envelope
+from .check.envelope import MAX_FILE_BYTES, read_envelope
 from .check.errors import CheckFailure
 from .encode import exact
 from .model.scheme import NAME_PATTERN
 
-__all__ = ["existing_certificate", "weight_changes", "known_rows", "write_index", "index_markdown", "remove_stale_temporaries"]
+__all__ = ["existing_certificate", "planned_certificate", "weight_changes", "known_rows", "write_index", "index_markdown", "remove_stale_temporaries"]
 
 
 def existing_certificate(path):
@@ -25,6 +26,21 @@ def existing_certificate(path):
         return read_envelope(path)["certificate"]
     except CheckFailure:
         return None
+
+
+def planned_certificate(path):
+    """The content of the certificate file at path as parsed JSON, its envelope NOT checked (no hash, no
+    nesting bound; at most MAX_FILE_BYTES read), or None if there is no such file or it does not parse:
+    for planning a run only (replay or compute), never for a result.  A replay reads the file again with
+    :func:`existing_certificate`, and recomputes the valence if that envelope is broken."""
+    try:
+        with Path(path).open("rb") as fh:
+            raw = fh.read(MAX_FILE_BYTES + 1)
+        doc = json.loads(raw) if len(raw) <= MAX_FILE_BYTES else None
+    except (OSError, ValueError, RecursionError):
+        return None
+    content = doc.get("certificate") if isinstance(doc, dict) else None
+    return content if isinstance(content, dict) else None
 
 
 def weight_changes(content, weights):

@@ -17,7 +17,6 @@ one-line error; for a valence whose weights cannot be evaluated the other valenc
 
 import argparse
 import contextlib
-import gc
 import json
 import signal
 import sys
@@ -26,10 +25,11 @@ import time
 from pathlib import Path
 
 from . import __version__
-from .archive import existing_certificate, known_rows, remove_stale_temporaries, weight_changes, write_index
+from .archive import existing_certificate, known_rows, planned_certificate, remove_stale_temporaries, weight_changes, write_index
 from .regularity import DEFAULT_MAX_NETS
 from .certificate import build_certificate, certificate_path, certificate_text, write_atomic_text
 from .check.errors import CheckFailure
+from .check.pool import fewer_collections
 from .check.verify import MAX_DEPTH_OPTION, MAX_NETS_OPTION, collect, verify_content, verify_paths
 from .executor import (ExecutorError, ExecutorSpec, Lost, check_available, map_unordered, open_executor,
                        parse_executor)
@@ -251,16 +251,28 @@ def _plan(schemes, valences, args, notes, errors):
                     continue
                 first = False
             path = certificate_path(args.out, scheme.name, N)
-            existing = None if args.force else existing_certificate(path)
+            existing = None if args.force else planned_certificate(path)   # parsed; the worker checks it
             kind = "compute"
-            if existing is not None:
-                if existing.get("scheme", {}).get("sha256") != scheme.sha256():
+            if existing is not None and _scheme_sha256(existing) != scheme.sha256():
+                existing = existing_certificate(path)     # refused only if its envelope is intact
+                if existing is not None:
                     raise UsageError(_overwrite_message(path, existing, scheme, N))
-                if (existing.get("tool", {}).get("version") == __version__ and existing.get("N") == N
-                        and existing.get("options") == {"max_depth": args.max_depth, "max_nets": args.max_nets}):
-                    kind = "replay"
+            if existing is not None and _same_run(existing, N, args):
+                kind = "replay"
             tasks.append((_cost(N), (kind, scheme.path, N, args.max_depth, args.max_nets, args.out)))
     return [task for _, task in sorted(tasks, key=lambda t: -t[0])]   # costly valences first: balanced jobs
+
+
+def _scheme_sha256(content):
+    scheme = content.get("scheme")
+    return scheme.get("sha256") if isinstance(scheme, dict) else None
+
+
+def _same_run(content, N, args):
+    """The certificate was made by this version, for N, with this run's options (replay it, else recompute)."""
+    tool = content.get("tool")
+    return (isinstance(tool, dict) and tool.get("version") == __version__ and content.get("N") == N
+            and content.get("options") == {"max_depth": args.max_depth, "max_nets": args.max_nets})
 
 
 def _cost(N):
@@ -294,27 +306,6 @@ def _prepare_folders(schemes, out, need_write):
         remove_stale_temporaries(folder)
 
 
-GC_THRESHOLD = (50_000, 20, 100)
-"""The garbage collector's thresholds while valences are certified (Python's default is (700, 10, 10)).
-The exact arithmetic allocates millions of short-lived acyclic objects, which reference counting frees;
-the default makes the collector scan the young generation every 700 allocations for cycles that are
-rare here (about 6 % of the producer's time).  Speed only: no result depends on it."""
-
-
-@contextlib.contextmanager
-def _fewer_collections():
-    """GC_THRESHOLD during the run (inherited by the forked workers), the objects made so far frozen
-    (never scanned again, nor copied by the workers' collections); both restored afterwards."""
-    old = gc.get_threshold()
-    gc.freeze()
-    gc.set_threshold(*GC_THRESHOLD)
-    try:
-        yield
-    finally:
-        gc.set_threshold(*old)
-        gc.unfreeze()
-
-
 def run_valences(schemes, valences, out, jobs=1, max_depth=10, force=False, progress_stream=None,
                  executor="local", max_nets=DEFAULT_MAX_NETS):
     """Certify (or replay) every valence of every scheme into ``out``; returns (rows, notes, errors,
@@ -335,7 +326,7 @@ def run_valences(schemes, valences, out, jobs=1, max_depth=10, force=False, prog
     _prepare_folders(schemes, out, any(t[0] == "compute" for t in tasks))
     progress = Progress(len(tasks), progress_stream)
     rows, computed = [], 0
-    with _fewer_collections(), open_executor(spec) as client:
+    with fewer_collections(), open_executor(spec) as client:
         t0 = time.perf_counter()       # the executor's start-up (a Dask cluster: seconds) is not counted
         fn = _work if spec.local else _work_remote
         for i, outcome in map_unordered(fn, tasks, spec, client, ship=_ship_valence,

@@ -238,6 +238,34 @@ def test_pool_workers_die_on_sigterm():
         signal.signal(signal.SIGTERM, previous)
 
 
+def test_collector_setting_during_verification_and_restored(tmp_path):
+    """verify_paths checks under fewer_collections (GC_THRESHOLD, objects frozen) and restores the
+    collector's thresholds and freeze count afterwards, also when the run fails (a FAIL line)."""
+    import gc
+    from certify.check import verify as V
+    from certify.check.pool import GC_THRESHOLD, fewer_collections
+    before, frozen = gc.get_threshold(), gc.get_freeze_count()
+    seen, real = [], V._verify_one
+
+    def spy(task):
+        seen.append((gc.get_threshold(), gc.get_freeze_count()))
+        return real(task)
+    V._verify_one = spy
+    try:
+        bad = tmp_path / "N005.json"
+        bad.write_text("{")
+        assert verify_paths([str(bad)], out=io.StringIO()) == 1
+    finally:
+        V._verify_one = real
+    assert seen == [(GC_THRESHOLD, seen[0][1])] and seen[0][1] >= frozen
+    assert gc.get_threshold() == before and gc.get_freeze_count() == frozen
+    with pytest.raises(ZeroDivisionError):
+        with fewer_collections():
+            assert gc.get_threshold() == GC_THRESHOLD
+            1 / 0
+    assert gc.get_threshold() == before and gc.get_freeze_count() == frozen
+
+
 # ------------------------------------------------------------------ result lines (_verify_one)
 
 def test_ok_line_of_a_certificate_that_is_not_certified(tmp_path):

@@ -222,6 +222,40 @@ def test_no_silent_overwrite_of_another_definition(tmp_path, capsys):
     assert (out / "dm" / "N005.json").read_bytes() != before["N005.json"]
 
 
+def test_plan_reads_parsed_content_and_refuses_only_intact_other_definitions(tmp_path, capsys):
+    """_plan decides from the parsed content (archive.planned_certificate, envelope not checked); a file of
+    another definition is refused only if its envelope is intact (a corrupted one is recomputed, as a broken
+    envelope always was); malformed fields of a parsed file mean 'compute', never a traceback."""
+    from certify import cli
+    from certify.archive import planned_certificate
+    from certify.model.scheme import load_scheme
+    import argparse
+    out = tmp_path / "certs"
+    assert main(["--scheme", "deng-ma", "--N", "5,6", "--out", str(out)]) == 0
+    args = argparse.Namespace(out=out, force=False, max_depth=10, max_nets=cli.DEFAULT_MAX_NETS)
+    scheme = load_scheme("deng-ma")
+    assert [t[0] for t in cli._plan([scheme], [5, 6], args, [], [])] == ["replay", "replay"]
+    path = out / "deng-ma" / "N005.json"
+    doc = json.loads(path.read_text())
+    doc["certificate"]["scheme"]["sha256"] = "0" * 64          # another definition, hash not recomputed
+    path.write_text(json.dumps(doc))
+    assert planned_certificate(path)["scheme"]["sha256"] == "0" * 64
+    assert {t[2]: t[0] for t in cli._plan([scheme], [5, 6], args, [], [])} == {5: "compute", 6: "replay"}
+    doc["content_sha256"] = content_hash(doc["certificate"])   # now an intact certificate of another definition
+    path.write_text(json.dumps(doc))
+    with pytest.raises(cli.UsageError, match="another definition"):
+        cli._plan([scheme], [5, 6], args, [], [])
+    for bad in ({"certificate": {"tool": [], "scheme": {"sha256": scheme.sha256()}}}, {"certificate": []}, [1]):
+        path.write_text(json.dumps(bad))
+        assert {t[2]: t[0] for t in cli._plan([scheme], [5], args, [], [])} == {5: "compute"}
+    for text in ("{", "[" * 100000 + "]" * 100000, ""):
+        path.write_text(text)
+        assert planned_certificate(path) is None
+    assert planned_certificate(tmp_path / "missing.json") is None
+    assert main(["--scheme", "deng-ma", "--N", "5,6", "--out", str(out)]) == 0     # recomputed, then certified
+    assert "1 replayed from existing certificates" in capsys.readouterr().out
+
+
 def test_version_and_json_summary(tmp_path):
     r = run_cli("--version")
     assert r.returncode == 0 and r.stdout.strip() == f"certify {__import__('certify').__version__}"

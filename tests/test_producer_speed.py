@@ -21,6 +21,7 @@ from flint import arb
 
 from certify import cli
 from certify.archive import _scheme_files, index_markdown, known_rows
+from certify.check.pool import GC_THRESHOLD
 from certify.certificate import build_certificate
 from certify.model.blocks import fourier_blocks
 from certify.model.canonical import content_hash
@@ -257,7 +258,7 @@ def test_collector_thresholds_restored_after_a_run(tmp_path):
         cli.run_valences([load_scheme("novara-romani")], [3], tmp_path)
     finally:
         cli.open_executor = real
-    assert inside[0][0] == cli.GC_THRESHOLD and inside[0][1] >= frozen
+    assert inside[0][0] == GC_THRESHOLD and inside[0][1] >= frozen
     assert gc.get_threshold() == before and gc.get_freeze_count() == frozen
 
 

@@ -43,7 +43,7 @@ from .decode import array, integer, mapping, string
 from .envelope import read_envelope
 from .errors import CheckFailure, expect as _expect
 from .intervals import sign
-from .pool import process_pool
+from .pool import fewer_collections, process_pool
 from .replay import Replay, decode_element
 from .replay_jacobian import REPLAY_JACOBIAN
 from .replay_regularity import MAX_TREE_DEPTH, REPLAY_REGULARITY
@@ -469,7 +469,7 @@ def verify_paths(paths, verbose=False, schemes_dir=None, out=None, jobs=1, schem
         return 2
     tasks = [(f, schemes_dir, verbose, scheme_file, strict) for f in files]
     parallel = jobs > 1 and len(tasks) > 1
-    with process_pool(jobs) if parallel else contextlib.nullcontext() as pool:
+    with fewer_collections(), process_pool(jobs) if parallel else contextlib.nullcontext() as pool:
         if parallel:   # largest files (the costly valences) first, for balanced jobs; report in order
             order = sorted(range(len(tasks)), key=lambda i: -_size(files[i]))
             done = pool.map(_verify_one, [tasks[i] for i in order], chunksize=1)
