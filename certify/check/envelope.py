@@ -22,15 +22,16 @@ MAX_DEPTH = 40               # JSON nesting (genuine certificates nest 12 deep)
 
 def depth_ok(doc):
     """True if no value of doc is nested deeper than MAX_DEPTH (level by level: no recursion, each
-    container visited once)."""
+    container visited once).  doc is what :func:`json.loads` returns: its containers are exactly of type
+    dict or list (so an exact type test finds every one)."""
     level, depth = [doc], 1
     while level:
         if depth > MAX_DEPTH:
             return False
         nested = []
         for value in level:
-            items = value.values() if isinstance(value, dict) else value
-            nested += [x for x in items if isinstance(x, (dict, list))]
+            items = value.values() if type(value) is dict else value
+            nested += [x for x in items if type(x) is dict or type(x) is list]
         level, depth = nested, depth + 1
     return True
 
