@@ -42,9 +42,9 @@ from fractions import Fraction
 import flint
 
 from .condition4 import admissible, c_interval
-from .conditions import symmetry_claim
+from .conditions import reality_claim, symmetry_claim
 from .model.blocks import dependency_pieces, fourier_block, fourier_sums
-from .model.family import ModeError, kind_of, mode_definition
+from .model.family import AFFINE, ModeError, delta_definition, kind_of, mode_definition
 from .model.scheme import SchemeError, scheme_from_data
 from .spectrum import charpoly
 
@@ -90,12 +90,19 @@ class FamilyResult:
     base: dict = dc_field(default=None, repr=False)     # the base scheme's valence certificate content
     moved: dict = dc_field(default=None, repr=False)    # {"blocks", "entry", "piece", "s"}
     c: object = dc_field(default=None, repr=False)      # cos(2 pi k / N), exact
+    name: str = ""                   # affine: the family's name (its folder)
+    delta: dict = dc_field(default=None, repr=False)    # affine: Delta, {family: {index: expression}}
+    k3: list = dc_field(default=None, repr=False)       # affine: the moving K3 (Moving), by nu
+    binding: dict = None             # affine: side -> the nu whose end bounds the certified t
 
     def line(self):
-        head = f"N={self.N} k={self.k}" + (f" ({self.family})" if self.family != "gamma" else "")
+        head = f"N={self.N} {self.name}" if self.family == "affine" else \
+            f"N={self.N} k={self.k}" + (f" ({self.family})" if self.family != "gamma" else "")
         if self.why:
             return f"{head}: not analysed ({self.why})"
         box = f"box [{self.box[0]}, {self.box[1]}]"
+        if self.family == "affine":
+            return self._affine_line(head, box)
         if self.family == "beta":
             return (f"{head}: certified for every t of the {box} (only entries between pieces of blocks {self.k} "
                     f"and {self.N - self.k} move: no eigenvalue depends on t)")
@@ -106,6 +113,21 @@ class FamilyResult:
         lo, hi, lo_closed, hi_closed = self.certified
         return (f"{head}: certified for t in {'[' if lo_closed else '('}{_short(lo)}, {_short(hi)}"
                 f"{']' if hi_closed else ')'} of the {box}, not certified for the other t of the box ({ends})")
+
+
+    def _affine_line(self, head, box):
+        couplings = self.moved["couplings"]
+        moved = (f"K3 moves in blocks {[m.nu for m in self.k3]}" if self.k3 else "no K3 moves") + \
+            (f", only couplings between pieces in blocks {couplings}" if couplings else "")
+        if not self.k3:
+            return f"{head}: certified for every t of the {box} ({moved}: no eigenvalue depends on t)"
+        ends = "; ".join(f"{side} end {show_number(v)} (block {self.binding[side]}): {cond}, {_MEANING[cond]}"
+                         for side, (cond, v) in self.ends.items())
+        if self.certified is None:
+            return f"{head}: certified for no t of the {box} ({moved}; {ends})"
+        lo, hi, lo_closed, hi_closed = self.certified
+        return (f"{head}: certified for t in {'[' if lo_closed else '('}{_short(lo)}, {_short(hi)}"
+                f"{']' if hi_closed else ')'} of the {box}, not certified for the other t of the box ({moved}; {ends})")
 
 
 _MEANING = {"a4": "a root lambda = 1/4 (still certified at the end)",
@@ -188,7 +210,7 @@ def _check_piece(F, nu, N, i, b0, b1, C0):
     if len(piece) != 4 or piece != next(p for p in dependency_pieces(b1) if i in p):
         raise FamilyError(f"block {nu}: the moving entry ({i}, {i}) lies in a piece of {len(piece)} indices, not K3")
     s = b1.entry(i, i) - b0.entry(i, i)
-    if b0.entry(i, i) != C0 or not s.is_rational() or s.to_fraction() <= 0:
+    if b0.entry(i, i) != C0 or not s.is_rational() or s.is_zero():
         raise FamilyError(f"block {nu}: the moving entry is not C_{nu} or moves by {s}")
     c = F.cos_turns(Fraction(nu, N))
     for b, C in ((b0, C0), (b1, C0 + s)):
@@ -239,7 +261,8 @@ def _clip(ends, box):
     a, b = box
     lo, hi = ends["lower"][1], ends["upper"][1]
     at_hi = ends["upper"][0] == "a4"          # a simple root lambda = 1/4 there: it joins eta, still certified
-    lo_v, lo_closed = (lo, False) if _sign(lo, a) > 0 else (a, _sign(lo, a) < 0)
+    at_lo = ends["lower"][0] == "a4"          # (the lower end of t when C decreases with t)
+    lo_v, lo_closed = (lo, at_lo) if _sign(lo, a) > 0 else (a, _sign(lo, a) < 0 or at_lo)
     hi_v, hi_closed = (hi, at_hi) if _sign(hi, b) < 0 else (b, _sign(hi, b) > 0 or at_hi)
     order = _sign(lo_v, hi_v)
     if order > 0 or (order == 0 and not (lo_closed and hi_closed)):
@@ -292,6 +315,139 @@ def analyse(scheme, k, box, N, max_depth=10, family="gamma"):
     return out
 
 
+# ------------------------------------------------------------------ affine families S + t Delta (kind "affine")
+
+
+@dataclass
+class Moving:
+    """A block nu whose piece K3 moves: its diagonal entry ``entry`` (C_nu of S) moves by s per unit of t;
+    ``ends``: the t-ends of the admissible C-interval at c = cos(2 pi nu / N)."""
+
+    nu: int
+    entry: int
+    piece: list
+    s: Fraction
+    c: object
+    C: object
+    ends: dict = None
+
+
+def delta_scheme(scheme, delta, t):
+    """S + t Delta (:func:`certify.model.family.delta_definition`) as a scheme."""
+    try:
+        return scheme_from_data(delta_definition(scheme.data, delta, t), f"{scheme.name} + t Delta")
+    except (ModeError, SchemeError) as exc:
+        raise FamilyError(f"{scheme.name}: {exc}") from None
+
+
+def classify(w0, w1, N):
+    """Every block of S_1 = S + Delta against S's (exact): {nu: None (it moves only entries between pieces)
+    or (i, piece, s) (also, or only, the diagonal entry (i, i) = C_nu of its piece K3, by s)} for the blocks
+    that move; FamilyError for a block outside the two classes (module docstring): blocks 0, 1, N - 1
+    moving, moving entries that join pieces, several entries inside pieces, or another entry inside one."""
+    F, C = w0.field, fourier_sums(w0, "gamma")
+    out = {}
+    for nu in range(N):
+        b0, b1 = fourier_block(w0, nu), fourier_block(w1, nu)
+        diff = [(i, j) for i in range(b0.size()) for j in range(b0.size()) if b0.entry(i, j) != b1.entry(i, j)]
+        if not diff:
+            continue
+        if nu in (0, 1, N - 1):
+            raise FamilyError(f"block {nu} moves with t (it carries 1, 1/2 and the characteristic map)")
+        pieces = dependency_pieces(b0)
+        if sorted(dependency_pieces(_Support(b0, b1))) != sorted(pieces):
+            raise FamilyError(f"block {nu}: the moving entries join pieces")
+        where = {i: n for n, p in enumerate(pieces) for i in p}
+        inside = [(i, j) for i, j in diff if where[i] == where[j]]
+        if not inside:
+            out[nu] = None
+            continue
+        if len(inside) != 1 or inside[0][0] != inside[0][1]:
+            raise FamilyError(f"block {nu}: entries {inside[:4]} inside its pieces move, not one diagonal entry")
+        i = inside[0][0]
+        s, _, piece = _check_piece(F, nu, N, i, b0, b1, C[nu])
+        out[nu] = (i, piece, s)
+    return out
+
+
+def _t_ends(interval, C0, s):
+    """The t-ends {"lower", "upper"} of the admissible C-interval for C = C0 + t s (s != 0: a decreasing C
+    swaps the ends)."""
+    lower, upper = ("upper", "lower") if s < 0 else ("lower", "upper")
+    return {"lower": _t_end(interval[lower], C0, s), "upper": _t_end(interval[upper], C0, s)}
+
+
+def _intersect(parts):
+    """The intersection of (lo, hi, lo_closed, hi_closed) intervals (ends exact or balls), or None."""
+    if not parts or any(p is None for p in parts):
+        return None
+    lo = max(parts, key=lambda p: _Key(p[0], not p[2]))
+    hi = min(parts, key=lambda p: _Key(p[1], p[3]))
+    a, b, a_closed, b_closed = lo[0], hi[1], lo[2], hi[3]
+    order = _cross_sign(a, b)
+    if order > 0 or (order == 0 and not (a_closed and b_closed)):
+        return None
+    return a, b, a_closed, b_closed
+
+
+def _table3_unchanged(w0, w1):
+    """Conditions 1-3 of Table 3 read A_nu (every nu) and B_0 + C_0 only (certify.conditions.table3): the
+    same for S and S_1, hence (affine in t) for every S_t."""
+    if fourier_sums(w0, "alpha") != fourier_sums(w1, "alpha"):
+        raise FamilyError("Delta changes the Fourier sums A_nu of Conditions 1-3")
+    b0, b1 = fourier_sums(w0, "beta", [0])[0] + fourier_sums(w0, "gamma", [0])[0], \
+        fourier_sums(w1, "beta", [0])[0] + fourier_sums(w1, "gamma", [0])[0]
+    if b0 != b1:
+        raise FamilyError("Delta changes B_0 + C_0 (Condition 1)")
+
+
+def analyse_affine(scheme, delta, box, N, max_depth=10, name="family"):
+    """The :class:`FamilyResult` (family "affine") at valence N of S_t = S + t Delta, t in the closed
+    rational box: S certified at N; S_1 real, symmetric, in S's field, with S's Conditions 1-3
+    (:func:`_table3_unchanged`); every block in one of the two classes (:func:`classify`); then S_t is
+    certified exactly for the t at which every moving K3 is admissible: the intersection of the intervals
+    of the gamma theorem, one per moving block (module docstring)."""
+    from .api import certify_valence
+    box = (Fraction(box[0]), Fraction(box[1]))
+    out = FamilyResult(N, 0, box, "affine")
+    out.name, out.delta = name, delta
+    if N in scheme.explicit_valences() or not scheme.defines(N):
+        out.why = f"{scheme.name} has no general rule at N = {N}"
+        return out
+    base = certify_valence(scheme, N, max_depth)
+    if not base.certified:
+        out.why = f"{scheme.name} itself is not certified at N = {N}: {base.reason}"
+        return out
+    w0, w1 = scheme.weights(N), delta_scheme(scheme, delta, 1).weights(N)
+    if w0.field.M != w1.field.M:
+        raise FamilyError(f"Delta needs Q(zeta_{w1.field.M}), the scheme Q(zeta_{w0.field.M})")
+    if not (symmetry_claim(w1).result and reality_claim(w1).result):
+        raise FamilyError(f"S + Delta is not real and reflection-symmetric like {scheme.name}'s rules")
+    _table3_unchanged(w0, w1)
+    out.base = base.content
+    moving = classify(w0, w1, N)
+    F, C = w0.field, fourier_sums(w0, "gamma")
+    out.k3 = [Moving(nu, i, piece, s, F.cos_turns(Fraction(nu, N)), C[nu])
+              for nu, m in sorted(moving.items()) if m is not None for i, piece, s in [m]]
+    out.moved = {"k3": [{"nu": m.nu, "entry": m.entry, "piece": m.piece, "s": m.s} for m in out.k3],
+                 "couplings": sorted(nu for nu, m in moving.items() if m is None)}
+    for m in out.k3:
+        if not admissible(m.c, m.C):
+            out.why = f"C_{m.nu} of {scheme.name} itself is on the boundary of the admissible region"
+            return out
+        m.ends = _t_ends(c_interval(m.c), m.C, m.s)
+    if not out.k3:
+        out.certified = (box[0], box[1], True, True)
+        return out
+    distinct = list({(m.c, m.C, m.s): m for m in reversed(out.k3)}.values())[::-1]   # blocks nu, N - nu agree
+    out.certified = _intersect([_clip(m.ends, box) for m in distinct])
+    lower = max(distinct, key=lambda m: _Key(m.ends["lower"][1], m.ends["lower"][0] != "a4"))
+    upper = min(distinct, key=lambda m: _Key(m.ends["upper"][1], m.ends["upper"][0] == "a4"))
+    out.ends = {"lower": lower.ends["lower"], "upper": upper.ends["upper"]}
+    out.binding = {"lower": lower.nu, "upper": upper.nu}
+    return out
+
+
 def format_results(results):
     return "\n".join(r.line() for r in results)
 
@@ -335,7 +491,7 @@ def _cross_sign(x, y):
         return 1
     if d < 0:
         return -1
-    raise FamilyError("two ends of different valences are too close to order at 128 bits")
+    raise FamilyError("two ends (of different valences or blocks) are too close to order at 128 bits")
 
 
 # ------------------------------------------------------------------ the family certificate (certify-family/1)
@@ -376,10 +532,15 @@ def _boundary_points(r, step):
     if step < MIN_RESOLUTION:
         raise FamilyError(f"resolution {step} is finer than {MIN_RESOLUTION}")
 
+    moving = r.k3 if r.family == "affine" else [Moving(r.k, r.moved["entry"], r.moved["piece"], r.s, r.c, r.C, r.ends)]
+
     def ok(t):
-        return admissible(r.c, r.C + r.s * t)
-    x_lo, y_lo = _bisect(Fraction(0), _outside(r.ends["lower"][1], step, False), step, ok)
-    x_hi, y_hi = _bisect(Fraction(0), _outside(r.ends["upper"][1], step, True), step, ok)
+        return all(admissible(m.c, m.C + m.s * t) for m in moving)
+    # beyond any one block's end, t is not admissible: start from the nearest such grid points
+    below = max(_outside(m.ends["lower"][1], step, False) for m in moving)
+    above = min(_outside(m.ends["upper"][1], step, True) for m in moving)
+    x_lo, y_lo = _bisect(Fraction(0), below, step, ok)
+    x_hi, y_hi = _bisect(Fraction(0), above, step, ok)
     return y_lo, x_lo, x_hi, y_hi
 
 
@@ -389,7 +550,7 @@ def segments(r, step=DEFAULT_RESOLUTION):
     wide, around an end of the theorem's interval).  A failing segment names a ``witness``: an admissible t
     on the other side of the gap (the admissible t form an interval, so every t of the segment is not)."""
     a, b = r.box
-    if r.family == "beta":
+    if r.family == "beta" or (r.family == "affine" and not r.k3):
         return [{"from": a, "to": b, "verdict": "certified"}]
     y_lo, x_lo, x_hi, y_hi = _boundary_points(r, step)
     cuts = sorted({a, b} | {p for p in (y_lo, x_lo, x_hi, y_hi) if a < p < b})
@@ -415,13 +576,19 @@ def family_certificate(r, step=DEFAULT_RESOLUTION):
     """The content of the family certificate of an analysed :class:`FamilyResult` (r.why empty)."""
     from . import __version__
     segs = segments(r, step)
+    if r.family == "affine":
+        family = {"kind": AFFINE, "name": r.name, "delta": r.delta, "box": [str(r.box[0]), str(r.box[1])],
+                  "resolution": str(step)}
+        moved = {"k3": [{**m, "s": str(m["s"])} for m in r.moved["k3"]], "couplings": r.moved["couplings"]}
+    else:
+        family = {"kind": kind_of(r.family), "mode": r.k, "box": [str(r.box[0]), str(r.box[1])],
+                  "resolution": str(step)}
+        moved = {"blocks": r.moved["blocks"]} if r.family == "beta" else {
+            "blocks": r.moved["blocks"], "entry": r.moved["entry"], "piece": r.moved["piece"], "s": str(r.moved["s"])}
     return {
         "schema": SCHEMA, "tool": {"name": "certify", "version": __version__},
-        "family": {"kind": kind_of(r.family), "mode": r.k, "box": [str(r.box[0]), str(r.box[1])],
-                   "resolution": str(step)},
-        "N": r.N, "base": r.base,
-        "moved": {"blocks": r.moved["blocks"]} if r.family == "beta" else {
-            "blocks": r.moved["blocks"], "entry": r.moved["entry"], "piece": r.moved["piece"], "s": str(r.moved["s"])},
+        "family": family,
+        "N": r.N, "base": r.base, "moved": moved,
         "segments": [{**{k: str(v) for k, v in seg.items() if k != "verdict"}, "verdict": seg["verdict"]}
                      for seg in segs],
     }

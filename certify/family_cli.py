@@ -53,7 +53,7 @@ def parse_box(text):
     return a, b
 
 
-_FAMILY_KEYS = {"base", "weights", "mode", "t", "resolution"}
+_FAMILY_KEYS = {"base", "weights", "mode", "t", "resolution", "delta"}
 _TOP_KEYS = {"format", "name", "title", "family"}
 
 
@@ -77,7 +77,8 @@ def family_data(text):
 
 def family_file(text, data):
     """(base scheme, weights moved, mode k, box, resolution) from the parsed family file ``data``
-    (:func:`family_data`) read from the path ``text``:
+    (:func:`family_data`) read from the path ``text``; for an affine family (a [family.delta] table, S + t Delta)
+    (base scheme, "affine", (name, delta), box, resolution):
 
         format = 1
         name = "nr-gamma-mode2"
@@ -88,6 +89,11 @@ def family_file(text, data):
         t = ["-1/4", "1/32"]
         resolution = "1/1048576"      # optional: the widest undecided segment
 
+    or, in place of weights and mode, Delta (beta and/or gamma; t-free expressions of the scheme grammar):
+
+        [family.delta]
+        gamma = { default = "cos(2*pi*2*(j-1)/N) - cos(2*pi*3*(j-1)/N)" }
+
     Raises UsageError with a one-line message for anything else."""
     from pathlib import Path
     from .model.scheme import load_scheme
@@ -97,9 +103,17 @@ def family_file(text, data):
     if data.get("format") != 1 or not isinstance(fam, dict) or extra:
         raise UsageError(f"{path}: a family file has format = 1 and a [family] table with {sorted(_FAMILY_KEYS)}"
                          + (f" (unknown: {extra[:4]})" if extra else ""))
-    if fam.get("weights", "gamma") not in ("gamma", "beta"):
+    if "delta" in fam:
+        if "weights" in fam or "mode" in fam:
+            raise UsageError(f"{path}: [family] has either delta (S + t Delta) or weights and mode (a Fourier mode)")
+        from .model.scheme import NAME_PATTERN
+        if not isinstance(data.get("name"), str) or not NAME_PATTERN.fullmatch(data["name"]):
+            raise UsageError(f"{path}: an affine family needs a safe name (lower-case letters, digits, - and _)")
+        if not isinstance(fam["delta"], dict) or not fam["delta"] or set(fam["delta"]) - {"beta", "gamma"}:
+            raise UsageError(f"{path}: [family.delta] moves beta and/or gamma (alpha would move Conditions 2-3)")
+    elif fam.get("weights", "gamma") not in ("gamma", "beta"):
         raise UsageError(f"{path}: [family] weights must be \"gamma\" or \"beta\"")
-    if type(fam.get("mode")) is not int or fam["mode"] < 2:
+    elif type(fam.get("mode")) is not int or fam["mode"] < 2:
         raise UsageError(f"{path}: [family] mode must be an integer >= 2")
     t = fam.get("t")
     if not (isinstance(t, list) and len(t) == 2 and all(isinstance(x, str) for x in t)):
@@ -110,8 +124,10 @@ def family_file(text, data):
     if not isinstance(base, str) or not base:
         raise UsageError(f"{path}: [family] base must name a scheme")
     relative = path.parent / base
-    return load_scheme(str(relative) if relative.suffix == ".toml" else base), fam.get("weights", "gamma"), \
-        fam["mode"], box, resolution
+    scheme = load_scheme(str(relative) if relative.suffix == ".toml" else base)
+    if "delta" in fam:
+        return scheme, "affine", (data["name"], fam["delta"]), box, resolution
+    return scheme, fam.get("weights", "gamma"), fam["mode"], box, resolution
 
 
 def run_family_file(args, data, out=None):
@@ -121,7 +137,12 @@ def run_family_file(args, data, out=None):
     from .cli import parse_valences
     out = sys.stdout if out is None else out
     scheme, weights, k, box, resolution = family_file(args.scheme, data)
-    results = [analyse(scheme, k, box, N, args.max_depth, weights) for N in parse_valences(args.N)]
+    if weights == "affine":
+        from .family import analyse_affine
+        name, delta = k
+        results = [analyse_affine(scheme, delta, box, N, args.max_depth, name) for N in parse_valences(args.N)]
+    else:
+        results = [analyse(scheme, k, box, N, args.max_depth, weights) for N in parse_valences(args.N)]
     for r in results:
         print(json.dumps(_json(r)) if args.json else r.line(), file=out)
     bad = _write(results, args.out, resolution, out)

@@ -64,7 +64,7 @@ def _seg(n, key, value):
     (lambda c: c["tool"].__setitem__("version", "9.9"), "tool: not a certify version this checker reads"),
     (lambda c: c["family"].__setitem__("kind", "beta-mode"), "moved: unknown field(s) ['entry', 'piece', 's']"),
     (lambda c: c["family"].__setitem__("kind", "alpha-mode"),
-     "family: kind 'alpha-mode' is not one of ['beta-mode', 'gamma-mode']"),
+     "family: kind 'alpha-mode' is not one of ['beta-mode', 'gamma-mode', 'affine']"),
     (lambda c: c["family"].__setitem__("mode", 4), "family: mode k = 4 is not below N/2 = 7/2"),
     (lambda c: c["family"].__setitem__("mode", 3), "moved: blocks must be [3, 4]"),
     (lambda c: c["family"].__setitem__("box", ["1", "0"]), "family: box [1, 0] is empty"),
@@ -119,7 +119,7 @@ def test_checker_admissibility_agrees_with_the_producer():
         k = rng.randrange(0, 7)
         c = F.cos_turns(Fr(k, 7))
         C = Fr(rng.randrange(-600, 600), 1000)
-        assert RF._admissible(conds, c, F.zero, F.one, C) == admissible(c, F(C))
+        assert RF._admissible(conds, [(c, F.zero, F.one)], C) == admissible(c, F(C))
 
 
 @pytest.mark.parametrize("N", [5, 7])
@@ -203,7 +203,7 @@ LONG = "s" * 70
     (lambda c: c["tool"].pop("version"), "tool: missing 'version'"),
     (lambda c: c.__setitem__("family", []), "family: expected an object, found list"),
     (lambda c: c["family"].__setitem__("x", 1), "family: unknown field(s) ['x']"),
-    (_fam("kind", "k" * 40), f"family: kind {'k' * 30!r} is not one of ['beta-mode', 'gamma-mode']"),
+    (_fam("kind", "k" * 40), f"family: kind {'k' * 30!r} is not one of ['beta-mode', 'gamma-mode', 'affine']"),
     (_fam("mode", "2"), "family: mode: expected an integer, found str"),
     (_fam("mode", 1), "family: mode: 1 is outside 2..7"),
     (_fam("mode", 8), "family: mode: 8 is outside 2..7"),
@@ -348,7 +348,7 @@ def test_convexity_and_admissibility_primitives():
             RF._convex(conds, F.cos_turns(Fr(1, 7)))
         assert str(info.value) == message
     with pytest.raises(CheckFailure) as info:
-        RF._admissible({"x": {(1, 0): Fr(1), (0, 0): -q}}, F.cos_turns(Fr(1, 7)), F.zero, F.one, Fr(0))
+        RF._admissible({"x": {(1, 0): Fr(1), (0, 0): -q}}, [(F.cos_turns(Fr(1, 7)), F.zero, F.one)], Fr(0))
     assert str(info.value) == "condition x at t = 0: sign undecided by intervals"
 
 

@@ -31,9 +31,9 @@ mode: steps 1-2, then :func:`_couplings` in place of 3-6):
 
 from fractions import Fraction
 
-from ..model.blocks import dependency_pieces, fourier_block
-from ..model.family import KINDS, ModeError, mode_definition
-from ..model.scheme import SchemeError, scheme_from_data
+from ..model.blocks import dependency_pieces, fourier_block, fourier_sums
+from ..model.family import AFFINE, KINDS, ModeError, delta_definition, mode_definition
+from ..model.scheme import NAME_PATTERN, SchemeError, scheme_from_data
 from .decode import array, integer, mapping, rational, string
 from .envelope import read_document
 from .errors import CheckFailure, expect
@@ -53,12 +53,14 @@ MAX_RATIONAL = 200            # characters of a recorded rational t
 class FamilyCheck:
     """A family certificate that replays: scheme, weights moved, mode, N and the verified segments."""
 
-    def __init__(self, name, family, k, N, segments):
+    def __init__(self, name, family, k, N, segments, folder=None):
         self.name, self.family, self.k, self.N, self.segments = name, family, k, N, segments
-        self.folder = f"{name}-mode{k}" if family == "gamma" else f"{name}-{family}-mode{k}"
+        self.folder = folder or (f"{name}-mode{k}" if family == "gamma" else f"{name}-{family}-mode{k}")
 
     def line(self):
         parts = ", ".join(f"{v} [{p}, {q}]" for p, q, v in self.segments)
+        if self.family == AFFINE:
+            return f"OK family {self.folder} ({self.name} + t Delta) N={self.N}: {parts}"
         return f"OK family {self.name} {self.family} mode k={self.k} N={self.N}: {parts}"
 
 
@@ -74,20 +76,28 @@ def _t(x, what):
 
 
 def _header(content):
-    """Step 0: the record's shape; returns (weights moved, k, (a, b), resolution, N)."""
+    """Step 0: the record's shape; returns (weights moved, k, (a, b), resolution, N); for an affine family
+    (weights moved "affine") k is the family's name."""
     _keys(content, KEYS, "content")
     expect(content["schema"] == SCHEMA, f"unknown schema {str(content['schema'])[:60]!r} (expected {SCHEMA})")
     from .verify import MAX_N, TOOL_VERSIONS
     tool = mapping(content["tool"], "tool", ("name", "version"))
     expect(tool["name"] == "certify" and isinstance(tool["version"], str)
            and TOOL_VERSIONS.fullmatch(tool["version"]) is not None, "tool: not a certify version this checker reads")
-    family = content["family"]
-    _keys(family, ("kind", "mode", "box", "resolution"), "family")
-    moved = next((f for f, kind in KINDS.items() if kind == family["kind"]), None)
-    expect(moved is not None, f"family: kind {str(family['kind'])[:30]!r} is not one of {sorted(KINDS.values())}")
+    family = mapping(content["family"], "family", ("kind",))
     N = integer(content["N"], "N", 5, MAX_N)
-    k = integer(family["mode"], "family: mode", 2, N)
-    expect(2 * k < N, f"family: mode k = {k} is not below N/2 = {Fraction(N, 2)}")
+    if family["kind"] == AFFINE:
+        _keys(family, ("kind", "name", "delta", "box", "resolution"), "family")
+        name = string(family["name"], "family: name", max_len=64)
+        expect(NAME_PATTERN.fullmatch(name) is not None, f"family: name {name!r} is not a safe name")
+        moved, k = AFFINE, name
+    else:
+        _keys(family, ("kind", "mode", "box", "resolution"), "family")
+        moved = next((f for f, kind in KINDS.items() if kind == family["kind"]), None)
+        expect(moved is not None,
+               f"family: kind {str(family['kind'])[:30]!r} is not one of {sorted(KINDS.values()) + [AFFINE]}")
+        k = integer(family["mode"], "family: mode", 2, N)
+        expect(2 * k < N, f"family: mode k = {k} is not below N/2 = {Fraction(N, 2)}")
     box = array(family["box"], "family: box", length=2)
     a, b = _t(box[0], "family: box (lower)"), _t(box[1], "family: box (upper)")
     expect(a <= b, f"family: box [{a}, {b}] is empty")
@@ -107,12 +117,19 @@ def _schemes(content, N, k, family):
         raise CheckFailure(f"base certificate: {exc}") from None
     expect(summary.get("certified") is True, f"base: {scheme.name} is not certified at N = {N}")
     try:
-        moved = scheme_from_data(mode_definition(scheme.data, k, 1, family), "the family at t = 1")
+        definition = delta_definition(scheme.data, content["family"]["delta"], 1) if family == AFFINE else \
+            mode_definition(scheme.data, k, 1, family)
+        moved = scheme_from_data(definition, "the family at t = 1")
         w0, w1 = scheme.weights(N), moved.weights(N)
     except (ModeError, SchemeError) as exc:
         raise CheckFailure(f"family: {exc}") from None
     expect(w0.field.M == w1.field.M, "family: the mode leaves the field of the scheme")
     expect(real(w1) and symmetric(w1, N), "family: S_1 is not real and reflection-symmetric")
+    if family == AFFINE:       # Conditions 1-3 read A_nu and B_0 + C_0 only: unchanged, so S's for every t
+        expect(fourier_sums(w0, "alpha") == fourier_sums(w1, "alpha"), "family: Delta changes A_nu (Conditions 1-3)")
+        expect(fourier_sums(w0, "beta", [0])[0] + fourier_sums(w0, "gamma", [0])[0]
+               == fourier_sums(w1, "beta", [0])[0] + fourier_sums(w1, "gamma", [0])[0],
+               "family: Delta changes B_0 + C_0 (Condition 1)")
     return scheme, w0, w1
 
 
@@ -185,11 +202,13 @@ def _convex(conds, c):
     expect(_sign(_value(lead, c, c * 0), "D3's C^2 coefficient") < 0, "D3's C^2 coefficient is not negative")
 
 
-def _admissible(conds, c, C0, s, t):
-    return all(_sign(_value(P, c, C0 + s * t), f"condition {name} at t = {t}") > 0 for name, P in conds.items())
+def _admissible(conds, moving, t):
+    """Every moving piece (c, C0, s) admissible at t: every Routh-Hurwitz condition > 0 at (c, C0 + s t)."""
+    return all(_sign(_value(P, c, C0 + s * t), f"condition {name} at t = {t}") > 0
+               for c, C0, s in moving for name, P in conds.items())
 
 
-def _segments(content, box, resolution, conds, c, C0, s):
+def _segments(content, box, resolution, conds, moving):
     """Step 6: the recorded segments, consecutive from a to b, each verdict proven; returns them."""
     a, b = box
     recs = array(content["segments"], "segments", max_len=MAX_SEGMENTS)
@@ -202,16 +221,17 @@ def _segments(content, box, resolution, conds, c, C0, s):
         p, q = _t(seg["from"], f"{what} from"), _t(seg["to"], f"{what} to")
         expect(p == at and p <= q, f"{what}: [{p}, {q}] does not continue the segments at {at}")
         if verdict == "certified":
-            expect(_admissible(conds, c, C0, s, p) and _admissible(conds, c, C0, s, q),
+            expect(_admissible(conds, moving, p) and _admissible(conds, moving, q),
                    f"{what}: not admissible at an end")
         elif verdict == "fails":
             w = _t(seg["witness"], f"{what} witness")
-            expect(not p <= w <= q and _admissible(conds, c, C0, s, w),
+            expect(not p <= w <= q and _admissible(conds, moving, w),
                    f"{what}: the witness is not an admissible t outside")
             near = q if w > q else p
-            expect(not _admissible(conds, c, C0, s, near), f"{what}: admissible at its end {near}")
-            signs = {_sign(_value(conds["a4"], c, C0 + s * x), f"{what}: a4") for x in (p, q)}
-            expect(signs in ({1}, {-1}), f"{what}: a4 vanishes on the segment (a root lambda = 1/4)")
+            expect(not _admissible(conds, moving, near), f"{what}: admissible at its end {near}")
+            for c, C0, s in moving:
+                signs = {_sign(_value(conds["a4"], c, C0 + s * x), f"{what}: a4") for x in (p, q)}
+                expect(signs in ({1}, {-1}), f"{what}: a4 vanishes on the segment (a root lambda = 1/4)")
         else:
             expect(q - p <= resolution, f"{what}: undecided over more than the resolution {resolution}")
         out.append((p, q, verdict))
@@ -257,18 +277,91 @@ def _couplings(content, w0, w1, N, k, box):
     return [(box[0], box[1], "certified")]
 
 
+def _classify(w0, w1, N):
+    """Step 3 of an affine family: every block of S_1 against S's, exactly.  A block that moves is not 0, 1 or
+    N - 1; its moving entries leave the pieces of S's block those of both blocks' graph together (so every
+    block(t) has S's pieces); inside the pieces at most the diagonal entry (i, i) of a piece of four indices
+    moves, by a rational s, and that piece is the quartic of (4.5) at C0 and C0 + s (:func:`_piece`).
+    Returns (k3 = [(nu, i, piece, s, c, C0)], couplings = [nu]) in the order of nu."""
+    k3, couplings = [], []
+    for nu in range(N):
+        b0, b1 = fourier_block(w0, nu), fourier_block(w1, nu)
+        moving = [(r, q) for r in range(43) for q in range(43) if b1.entry(r, q) != b0.entry(r, q)]
+        if not moving:
+            continue
+        expect(nu not in (0, 1, N - 1), f"block {nu} moves with t")
+        pieces = dependency_pieces(b0)
+        expect(sorted(dependency_pieces(_Support(b0, b1))) == sorted(pieces), f"block {nu}: the moving entries join pieces")
+        where = {i: n for n, p in enumerate(pieces) for i in p}
+        inside = [(r, q) for r, q in moving if where[r] == where[q]]
+        if not inside:
+            couplings.append(nu)
+            continue
+        expect(len(inside) == 1 and inside[0][0] == inside[0][1], f"block {nu}: entries inside its pieces move")
+        i = inside[0][0]
+        piece = sorted(pieces[where[i]])
+        expect(len(piece) == 4, f"block {nu}: the moving entry ({i}, {i}) lies in a piece of {len(piece)} indices")
+        s = b1.entry(i, i) - b0.entry(i, i)
+        expect(s.is_rational(), f"block {nu}: the entry ({i}, {i}) moves by an irrational amount")
+        c, C0 = _piece(w0, w1, N, nu, i, piece)
+        k3.append((nu, i, piece, s.to_fraction(), c, C0))
+    return k3, couplings
+
+
+def _read_k3(x, what):
+    """A recorded moving K3 {"nu", "entry", "piece", "s"}: (nu, entry, piece, s), validated."""
+    _keys(x, ("nu", "entry", "piece", "s"), what)
+    piece = [integer(v, f"{what} piece index {n}", 0, 42) for n, v in enumerate(array(x["piece"], f"{what} piece", length=4))]
+    return (integer(x["nu"], f"{what} nu", 0, 1 << 20), integer(x["entry"], f"{what} entry", 0, 42), piece,
+            _t(x["s"], f"{what} s"))
+
+
+def _affine(content, scheme, w0, w1, N, name, box, resolution):
+    """Steps 3-6 of an affine family S + t Delta: the recorded moving blocks are exactly the classified ones
+    (:func:`_classify`); S_t is then S except for the moving K3, so the segments are replayed with every
+    moving K3 at once (the admissible t are an intersection of intervals, one interval: a failing segment's
+    witness and end decide it as for one piece); without a moving K3, one certified segment, the box."""
+    moved = content["moved"]
+    _keys(moved, ("k3", "couplings"), "moved")
+    k3, couplings = _classify(w0, w1, N)
+    recorded = [_read_k3(x, f"moved: k3[{n}]") for n, x in enumerate(array(moved["k3"], "moved: k3", max_len=N))]
+    expect(recorded == [(nu, i, piece, s) for nu, i, piece, s, _, _ in k3],
+           "moved: the recorded moving K3 are not the blocks' (nu, entry, piece, s)")
+    recorded = [integer(nu, f"moved: couplings[{n}]", 0, N - 1)
+                for n, nu in enumerate(array(moved["couplings"], "moved: couplings", max_len=N))]
+    expect(recorded == couplings, f"moved: the blocks whose couplings only move are {couplings}")
+    if not k3:
+        segs = array(content["segments"], "segments", length=1)
+        _keys(segs[0], ("from", "to", "verdict"), "segment 0")
+        expect([segs[0]["from"], segs[0]["to"], segs[0]["verdict"]] == [str(box[0]), str(box[1]), "certified"],
+               f"segments: with no moving K3 one certified segment, the box [{box[0]}, {box[1]}]")
+        return FamilyCheck(scheme.name, AFFINE, name, N, [(box[0], box[1], "certified")], folder=name)
+    moving = [(c, C0, s) for _, _, _, s, c, C0 in k3]
+    return FamilyCheck(scheme.name, AFFINE, name, N, _segments(content, box, resolution, *_conditions(moving)),
+                       folder=name)
+
+
 def verify_family_content(content):
     """Replay a family certificate's content; returns a :class:`FamilyCheck` or raises CheckFailure."""
     family, k, box, resolution, N = _header(content)
     scheme, w0, w1 = _schemes(content, N, k, family)
     if family == "beta":
         return FamilyCheck(scheme.name, family, k, N, _couplings(content, w0, w1, N, k, box))
+    if family == AFFINE:
+        return _affine(content, scheme, w0, w1, N, k, box, resolution)
     i, piece, s = _moved_entry(content, w0, w1, N, k)
     c, C0 = _piece(w0, w1, N, k, i, piece)
+    return FamilyCheck(scheme.name, family, k, N, _segments(content, box, resolution, *_conditions([(c, C0, s)])))
+
+
+def _conditions(moving):
+    """Step 5 for every moving piece (c, C0, s): K3 of S has no root 1/4 (a4(c, C0) != 0) and the conditions
+    are convex in C at c; returns (conditions, moving)."""
     conds = hurwitz_cC()
-    expect(_sign(_value(conds["a4"], c, C0), "a4 of the scheme") != 0, "moved: K3 of the scheme has the root 1/4")
-    _convex(conds, c)
-    return FamilyCheck(scheme.name, family, k, N, _segments(content, box, resolution, conds, c, C0, s))
+    for c, C0, _ in moving:
+        expect(_sign(_value(conds["a4"], c, C0), "a4 of the scheme") != 0, "moved: K3 of the scheme has the root 1/4")
+        _convex(conds, c)
+    return conds, moving
 
 
 def verify_family_file(path):
