@@ -31,9 +31,13 @@ here).  Conditions 1-3 and the symmetry are unchanged: the mode has no nu = 0 pa
 Condition 4 (which "certified" does not need) moves at nu = k, N - k.
 
 (beta) :func:`_beta_couplings`: only entries between pieces move, no eigenvalue depends on t, S_t is
-certified for every t.  The family certificate (:func:`family_certificate`, schema ``certify-family/1``)
-is replayed by :mod:`certify.check.replay_family`.  Not yet: alpha modes, several modes at once, general
-parameters (docs/families.md, "Next").
+certified for every t.  (affine) :func:`analyse_affine`: S_t = S + t Delta for a declared Delta of beta
+and gamma; every block is classified (:func:`classify`: unchanged, couplings only, or also its K3's C_nu by
+s_nu != 0), blocks 0, 1, N - 1 must not move and A_nu, B_0 + C_0 (Conditions 1-3) must not change; S_t is
+certified exactly on the intersection of the gamma theorem's intervals of the moving K3.  The family
+certificate (:func:`family_certificate`, schema ``certify-family/1``) is replayed by
+:mod:`certify.check.replay_family`.  Not yet: Delta of alpha, several parameters, general parameter
+boxes (docs/families.md).
 """
 
 from dataclasses import dataclass, field as dc_field

@@ -145,6 +145,8 @@ def run_family_file(args, data, out=None):
         results = [analyse(scheme, k, box, N, args.max_depth, weights) for N in parse_valences(args.N)]
     for r in results:
         print(json.dumps(_json(r)) if args.json else r.line(), file=out)
+    if len(results) > 1 and not args.json:
+        print(_common_line(results), file=out)
     bad = _write(results, args.out, resolution, out)
     return 1 if bad or any(r.why for r in results) else 0
 

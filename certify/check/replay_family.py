@@ -27,6 +27,15 @@ mode: steps 1-2, then :func:`_couplings` in place of 3-6):
    witness (so nowhere on it) and has a4 of one strict sign on it (no root is exactly 1/4), so a root of
    modulus >= 1/4 that is not 1/4 exists and bounded_curvature_spectrum fails; "undecided" is at most the
    recorded resolution wide and claims nothing.
+
+An ``affine`` family (S + t Delta, Delta recorded as t-free expressions of beta and gamma,
+:func:`certify.model.family.delta_definition`): steps 1-2, and A_nu (every nu) and B_0 + C_0 of S_1 are S's
+(Conditions 1-3 read nothing else); step 3 is :func:`_classify` for every block (none of 0, 1, N - 1 moves;
+the moving entries keep the pieces; inside pieces only the diagonal entry of a K3, which is the quartic at
+C0 and C0 + s), compared with the recorded ``moved`` (``k3``: nu, entry, piece, s; ``couplings``: nu);
+steps 5-6 with every moving K3 at once (:func:`_admissible` is the conjunction: an intersection of
+intervals, one interval, so a failing segment's witness and near end decide it as for one piece; a4 of one
+strict sign on a failing segment for every moving K3).  With no moving K3: one certified segment, the box.
 """
 
 from fractions import Fraction
