@@ -70,9 +70,9 @@ def _seg(n, key, value):
     (lambda c: c["family"].__setitem__("box", ["1", "0"]), "family: box [1, 0] is empty"),
     (lambda c: c["family"].__setitem__("resolution", "0"), "family: resolution must be > 0"),
     (lambda c: c.__setitem__("N", 4), "N: 4 is outside 5..1000"),
-    (lambda c: c["moved"].__setitem__("s", "7/3"), "block 2: entry (2, 2) does not move by s"),
-    (lambda c: c["moved"].__setitem__("entry", 3), "block 2: entry (2, 2) moves with t"),
-    (lambda c: c["moved"].__setitem__("piece", [2, 4, 5, 7]), "moved: [2, 4, 5, 7] is not a piece of block 2"),
+    (lambda c: c["moved"].__setitem__("s", "7/3"), "moved: the blocks move block 2: K3 entry (2, 2) of [2, 4, 5, 6] by 7/2; block 5: K3 entry (2, 2) of [2, 4, 5, 6] by 7/2, not the recorded entry (2, 2) of [2, 4, 5, 6] of blocks 2, 5 by 7/3"),
+    (lambda c: c["moved"].__setitem__("entry", 3), "moved: the blocks move block 2: K3 entry (2, 2) of [2, 4, 5, 6] by 7/2; block 5: K3 entry (2, 2) of [2, 4, 5, 6] by 7/2, not the recorded entry (3, 3) of [2, 4, 5, 6] of blocks 2, 5 by 7/2"),
+    (lambda c: c["moved"].__setitem__("piece", [2, 4, 5, 7]), "moved: the blocks move block 2: K3 entry (2, 2) of [2, 4, 5, 6] by 7/2; block 5: K3 entry (2, 2) of [2, 4, 5, 6] by 7/2, not the recorded entry (2, 2) of [2, 4, 5, 7] of blocks 2, 5 by 7/2"),
     (lambda c: c["moved"].__setitem__("s", "-7/2"), "moved: s must be > 0"),
     (lambda c: c["base"]["summary"].__setitem__("certified", False),
      "base certificate: summary: certified/c1/bounded_curvature disagree with the replayed claims (replay: c1 True, "
@@ -219,17 +219,17 @@ LONG = "s" * 70
     (_mov("entry", "2"), "moved: entry: expected an integer, found str"),
     (_mov("entry", 43), "moved: entry: 43 is outside 0..42"),
     (_mov("entry", -1), "moved: entry: -1 is outside 0..42"),
-    (_mov("entry", 0), "block 2: entry (0, 0) does not move by s"),
+    (_mov("entry", 0), "moved: the blocks move block 2: K3 entry (2, 2) of [2, 4, 5, 6] by 7/2; block 5: K3 entry (2, 2) of [2, 4, 5, 6] by 7/2, not the recorded entry (0, 0) of [2, 4, 5, 6] of blocks 2, 5 by 7/2"),
     (_mov("piece", "x"), "moved: piece: expected a list, found str"),
     (_mov("piece", [2, 4, 5]), "moved: piece: 3 entries, 4 required"),
     (_mov("piece", [2, 4, 5, "6"]), "moved: piece index 3: expected an integer, found str"),
     (_mov("piece", [2, 4, 5, 43]), "moved: piece index 3: 43 is outside 0..42"),
     (_mov("piece", [2, 4, 5, -1]), "moved: piece index 3: -1 is outside 0..42"),
-    (_mov("piece", [2, 4, 5, 0]), "moved: [2, 4, 5, 0] is not a piece of block 2"),
-    (_mov("piece", [0, 4, 5, 6]), "moved: the piece does not hold the moving entry"),
+    (_mov("piece", [2, 4, 5, 0]), "moved: the blocks move block 2: K3 entry (2, 2) of [2, 4, 5, 6] by 7/2; block 5: K3 entry (2, 2) of [2, 4, 5, 6] by 7/2, not the recorded entry (2, 2) of [2, 4, 5, 0] of blocks 2, 5 by 7/2"),
+    (_mov("piece", [0, 4, 5, 6]), "moved: the blocks move block 2: K3 entry (2, 2) of [2, 4, 5, 6] by 7/2; block 5: K3 entry (2, 2) of [2, 4, 5, 6] by 7/2, not the recorded entry (2, 2) of [0, 4, 5, 6] of blocks 2, 5 by 7/2"),
     (_mov("s", 1), "moved: s: expected a string, found int"),
     (_mov("s", "0"), "moved: s must be > 0"),
-    (_mov("s", "1/2"), "block 2: entry (2, 2) does not move by s"),
+    (_mov("s", "1/2"), "moved: the blocks move block 2: K3 entry (2, 2) of [2, 4, 5, 6] by 7/2; block 5: K3 entry (2, 2) of [2, 4, 5, 6] by 7/2, not the recorded entry (2, 2) of [2, 4, 5, 6] of blocks 2, 5 by 1/2"),
     (lambda c: c.__setitem__("segments", "x"), "segments: expected a list, found str"),
     (lambda c: c.__setitem__("segments", c["segments"] * 4), "segments: 20 entries exceed the limit 16"),
     (_seg(2, "verdict", "maybe"), "segment 2 verdict: 'maybe' is not one of ['certified', 'fails', 'undecided']"),
@@ -392,8 +392,8 @@ def _beta(N=7, box=(Fr(-10), Fr(10))):
     (lambda c: c["moved"].__setitem__("blocks", [2, 4]), "moved: blocks must be [2, 5]"),
     (lambda c: c["segments"].append(dict(c["segments"][0])), "segments: 2 entries, 1 required"),
     (lambda c: c["segments"][0].__setitem__("verdict", "fails"),
-     "segments: a beta mode is one certified segment, the box [-10, 10]"),
-    (lambda c: c["segments"][0].__setitem__("to", "11"), "segments: a beta mode is one certified segment, the box [-10, 10]"),
+     "segments: with no moving K3, one certified segment, the box [-10, 10]"),
+    (lambda c: c["segments"][0].__setitem__("to", "11"), "segments: with no moving K3, one certified segment, the box [-10, 10]"),
     (lambda c: c["segments"][0].__setitem__("x", 1), "segment 0: unknown field(s) ['x']"),
     (lambda c: c["family"].__setitem__("kind", "gamma-mode"), "moved: missing 'entry'"),
     (lambda c: c["family"].__setitem__("mode", 3), "moved: blocks must be [3, 4]"),
@@ -426,26 +426,30 @@ class _FakeBlock:
 
 @pytest.mark.parametrize("moved,message", [
     ({(0, 1): Fr(1), (1, 0): Fr(1)}, "block 2: the moving entries join pieces"),
-    ({(0, 0): Fr(1, 4)}, "block 2: an entry inside a piece moves"),
+    ({(0, 0): Fr(1, 4)}, "block 2: the moving entry (0, 0) lies in a piece of 1 indices"),
+    ({(0, 0): Fr(1, 4), (1, 1): Fr(1, 4)}, "block 2: entries inside its pieces move"),
     ({(0, 1): Fr(1)}, None),                              # a coupling between two pieces: allowed
 ])
 def test_couplings_step_on_made_up_blocks(monkeypatch, moved, message):
-    """The beta step on made-up blocks: entries of block 2 (and 5) that merge two pieces, or that lie inside
-    one, are refused; a coupling between pieces is accepted; another block that moves is refused."""
+    """The classification on made-up blocks, for a beta mode: entries of block 2 (and 5) that merge two
+    pieces, or that lie inside one, are refused; a coupling between pieces is accepted; another block that
+    moves, or block 1, is refused."""
     def fake(w, nu):
         return _FakeBlock(moved if (w == "w1" and nu in (2, 5)) else {})
     monkeypatch.setattr(RF, "fourier_block", fake)
     c = _beta()
     if message is None:
-        assert RF._couplings(c, "w0", "w1", 7, 2, (Fr(-10), Fr(10))) == [(Fr(-10), Fr(10), "certified")]
+        assert RF._mode_blocks(c, "w0", "w1", 7, 2, "beta") == []
     else:
         with pytest.raises(CheckFailure) as info:
-            RF._couplings(c, "w0", "w1", 7, 2, (Fr(-10), Fr(10)))
+            RF._mode_blocks(c, "w0", "w1", 7, 2, "beta")
         assert str(info.value) == message
-    monkeypatch.setattr(RF, "fourier_block", lambda w, nu: _FakeBlock({(0, 1): Fr(1)} if w == "w1" and nu == 3 else {}))
-    with pytest.raises(CheckFailure) as info:
-        RF._couplings(c, "w0", "w1", 7, 2, (Fr(-10), Fr(10)))
-    assert str(info.value) == "block 3 moves with t"
+    for nu, message in ((3, "moved: the blocks move block 3: couplings, not only couplings of blocks 2, 5"),
+                        (1, "block 1 moves with t"), (6, "block 6 moves with t")):
+        monkeypatch.setattr(RF, "fourier_block", lambda w, v: _FakeBlock({(0, 1): Fr(1)} if w == "w1" and v == nu else {}))
+        with pytest.raises(CheckFailure) as info:
+            RF._mode_blocks(c, "w0", "w1", 7, 2, "beta")
+        assert str(info.value) == message
 
 
 def test_a_forged_family_certificate_in_place_fails_the_run(tmp_path, capsys):
@@ -460,5 +464,5 @@ def test_a_forged_family_certificate_in_place_fails_the_run(tmp_path, capsys):
     path.write_text(json.dumps(doc))
     assert verify_paths([str(tmp_path)]) == 1
     assert capsys.readouterr().out.splitlines() == [
-        f"FAIL family novara-romani-mode2 N=7 {path}: block 2: entry (2, 2) does not move by s",
+        f"FAIL family novara-romani-mode2 N=7 {path}: moved: the blocks move block 2: K3 entry (2, 2) of [2, 4, 5, 6] by 7/2; block 5: K3 entry (2, 2) of [2, 4, 5, 6] by 7/2, not the recorded entry (2, 2) of [2, 4, 5, 6] of blocks 2, 5 by 7/3",
         "0 of 1 certificates verified"]

@@ -3,16 +3,18 @@ scheme S whose gammas (kind ``gamma-mode``) or betas (``beta-mode``) move along 
 (:func:`certify.model.family.mode_definition`), at one valence N, on a box [a, b] of t.
 
 What is replayed, and why it proves the recorded verdicts (docs/families.md), for a gamma mode (a beta
-mode: steps 1-2, then :func:`_couplings` in place of 3-6):
+mode: steps 1-3, where the classification must find only couplings of blocks k and N - k, and then the
+box as one certified segment):
 
 1. the embedded valence certificate of S at N replays (:func:`certify.check.verify.verify_content`) and
    says certified;
 2. S_1 is real and reflection-symmetric, in the field of S (so is every S_t: its weights are affine in t);
    Conditions 1-3 of S_t are those of S by the mode's form (it leaves alpha alone and has no nu = 0 part,
    2 <= k < N/2), and the embedded certificate proves them for S;
-3. every Fourier block of S_1 other than k, N - k equals S's entry by entry; blocks k and N - k differ in
-   the recorded diagonal entry (i, i) only, by the recorded rational s > 0 (blocks are linear in the
-   weights, so block_nu(S_t) = block_nu(S) + t (block_nu(S_1) - block_nu(S)) for every t);
+3. every Fourier block of S_1 is classified against S's, entry by entry (:func:`_classify`): only blocks k
+   and N - k move, in the recorded diagonal entry (i, i) only, by the recorded rational s > 0
+   (:func:`_mode_blocks`; blocks are linear in the weights, so block_nu(S_t) = block_nu(S) +
+   t (block_nu(S_1) - block_nu(S)) for every t);
 4. the recorded piece (4 indices, i among them) is a strongly connected piece of both blocks, and its
    characteristic polynomial is the quartic of (4.5) at c = cos(2 pi k / N) and C = C0 (the entry of S)
    and C0 + s; both are affine in t, so at every t the piece's eigenvalues are the quartic's roots at
@@ -142,26 +144,41 @@ def _schemes(content, N, k, family):
     return scheme, w0, w1
 
 
-def _moved_entry(content, w0, w1, N, k):
-    """Step 3: the recorded entry, piece and s; only that entry of blocks k, N - k moves, by s."""
+def _read_mode_record(content, N, k, family):
+    """The recorded ``moved`` of a mode: blocks [k, N - k], and for a gamma mode the entry, piece and s > 0;
+    returns (entry, piece, s) or None (beta)."""
     moved = content["moved"]
-    _keys(moved, ("blocks", "entry", "piece", "s"), "moved")
+    _keys(moved, ("blocks",) if family == "beta" else ("blocks", "entry", "piece", "s"), "moved")
     expect(moved["blocks"] == [k, N - k], f"moved: blocks must be [{k}, {N - k}]")
+    if family == "beta":
+        return None
     i = integer(moved["entry"], "moved: entry", 0, 42)
     piece = array(moved["piece"], "moved: piece", length=4)
     for n, x in enumerate(piece):
         integer(x, f"moved: piece index {n}", 0, 42)
     s = _t(moved["s"], "moved: s")
     expect(s > 0, "moved: s must be > 0")
-    for nu in range(N):
-        b0, b1 = fourier_block(w0, nu), fourier_block(w1, nu)
-        for r in range(43):
-            for q in range(43):
-                if (nu in (k, N - k) and r == q == i):
-                    expect(b1.entry(r, q) - b0.entry(r, q) == s, f"block {nu}: entry ({i}, {i}) does not move by s")
-                else:
-                    expect(b1.entry(r, q) == b0.entry(r, q), f"block {nu}: entry ({r}, {q}) moves with t")
     return i, piece, s
+
+
+def _mode_blocks(content, w0, w1, N, k, family):
+    """Step 3 of a mode, by the classification of every block (:func:`_classify`): a gamma mode moves the K3
+    of blocks k and N - k only, in the recorded entry and piece, by the recorded s, and nothing else; a beta
+    mode moves only couplings between the pieces of blocks k and N - k.  Returns the moving K3 as (c, C0, s)
+    once (blocks k and N - k agree), none for a beta mode."""
+    record = _read_mode_record(content, N, k, family)
+    k3, couplings = _classify(w0, w1, N)
+    found = [(nu, i, piece, s) for nu, i, piece, s, _, _ in k3]
+    moves = "; ".join([f"block {nu}: K3 entry ({i}, {i}) of {piece} by {s}" for nu, i, piece, s in found[:3]]
+                      + [f"block {nu}: couplings" for nu in couplings[:3]]) or "nothing"
+    if record is None:
+        expect(not k3 and couplings == [k, N - k],
+               f"moved: the blocks move {moves}, not only couplings of blocks {k}, {N - k}")
+        return []
+    i, piece, s = record
+    expect(not couplings and found == [(k, i, piece, s), (N - k, i, piece, s)],
+           f"moved: the blocks move {moves}, not the recorded entry ({i}, {i}) of {piece} of blocks {k}, {N - k} by {s}")
+    return [(c, C0, s) for _, _, _, s, c, C0 in k3[:1]]
 
 
 def _quartic(F, c, C):
@@ -259,33 +276,6 @@ class _Support:
         return len(self.support)
 
 
-def _couplings(content, w0, w1, N, k, box):
-    """A beta mode (docs/families.md): every block but k, N - k equals S's; in those two every entry that
-    moves joins two different pieces of S's block, whose pieces are also those of both blocks' graph
-    together.  Entries are affine in t, so every block(t) has S's pieces and S's diagonal blocks: no
-    eigenvalue moves, and S_t is certified for every t; the one segment must say so."""
-    moved = content["moved"]
-    _keys(moved, ("blocks",), "moved")
-    expect(moved["blocks"] == [k, N - k], f"moved: blocks must be [{k}, {N - k}]")
-    for nu in range(N):
-        b0, b1 = fourier_block(w0, nu), fourier_block(w1, nu)
-        if nu not in (k, N - k):
-            expect(all(b1.entry(r, q) == b0.entry(r, q) for r in range(43) for q in range(43)),
-                   f"block {nu} moves with t")
-            continue
-        pieces = dependency_pieces(b0)
-        expect(sorted(dependency_pieces(_Support(b0, b1))) == sorted(pieces),       # the same pieces, any order
-               f"block {nu}: the moving entries join pieces")
-        where = {i: n for n, p in enumerate(pieces) for i in p}
-        expect(all(where[r] != where[q] or b1.entry(r, q) == b0.entry(r, q) for r in range(43) for q in range(43)),
-               f"block {nu}: an entry inside a piece moves")
-    segs = array(content["segments"], "segments", length=1)
-    _keys(segs[0], ("from", "to", "verdict"), "segment 0")
-    expect([segs[0]["from"], segs[0]["to"], segs[0]["verdict"]] == [str(box[0]), str(box[1]), "certified"],
-           f"segments: a beta mode is one certified segment, the box [{box[0]}, {box[1]}]")
-    return [(box[0], box[1], "certified")]
-
-
 def _classify(w0, w1, N):
     """Step 3 of an affine family: every block of S_1 against S's, exactly.  A block that moves is not 0, 1 or
     N - 1; its moving entries leave the pieces of S's block those of both blocks' graph together (so every
@@ -339,28 +329,30 @@ def _affine(content, scheme, w0, w1, N, name, box, resolution):
     recorded = [integer(nu, f"moved: couplings[{n}]", 0, N - 1)
                 for n, nu in enumerate(array(moved["couplings"], "moved: couplings", max_len=N))]
     expect(recorded == couplings, f"moved: the blocks whose couplings only move are {couplings}")
-    if not k3:
-        segs = array(content["segments"], "segments", length=1)
-        _keys(segs[0], ("from", "to", "verdict"), "segment 0")
-        expect([segs[0]["from"], segs[0]["to"], segs[0]["verdict"]] == [str(box[0]), str(box[1]), "certified"],
-               f"segments: with no moving K3 one certified segment, the box [{box[0]}, {box[1]}]")
-        return FamilyCheck(scheme.name, AFFINE, name, N, [(box[0], box[1], "certified")], folder=name)
     moving = [(c, C0, s) for _, _, _, s, c, C0 in k3]
-    return FamilyCheck(scheme.name, AFFINE, name, N, _segments(content, box, resolution, *_conditions(moving)),
-                       folder=name)
+    return FamilyCheck(scheme.name, AFFINE, name, N, _moving_segments(content, box, resolution, moving), folder=name)
 
 
 def verify_family_content(content):
     """Replay a family certificate's content; returns a :class:`FamilyCheck` or raises CheckFailure."""
     family, k, box, resolution, N = _header(content)
     scheme, w0, w1 = _schemes(content, N, k, family)
-    if family == "beta":
-        return FamilyCheck(scheme.name, family, k, N, _couplings(content, w0, w1, N, k, box))
     if family == AFFINE:
         return _affine(content, scheme, w0, w1, N, k, box, resolution)
-    i, piece, s = _moved_entry(content, w0, w1, N, k)
-    c, C0 = _piece(w0, w1, N, k, i, piece)
-    return FamilyCheck(scheme.name, family, k, N, _segments(content, box, resolution, *_conditions([(c, C0, s)])))
+    moving = _mode_blocks(content, w0, w1, N, k, family)
+    return FamilyCheck(scheme.name, family, k, N, _moving_segments(content, box, resolution, moving))
+
+
+def _moving_segments(content, box, resolution, moving):
+    """Steps 5-6 for the moving K3 (c, C0, s) of a family; without any, the box as one certified segment
+    (no eigenvalue depends on t), which the record must say."""
+    if moving:
+        return _segments(content, box, resolution, *_conditions(moving))
+    segs = array(content["segments"], "segments", length=1)
+    _keys(segs[0], ("from", "to", "verdict"), "segment 0")
+    expect([segs[0]["from"], segs[0]["to"], segs[0]["verdict"]] == [str(box[0]), str(box[1]), "certified"],
+           f"segments: with no moving K3, one certified segment, the box [{box[0]}, {box[1]}]")
+    return [(box[0], box[1], "certified")]
 
 
 def _conditions(moving):
