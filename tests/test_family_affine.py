@@ -192,3 +192,118 @@ def test_family_file_errors(tmp_path, extra, message):
     bad.write_text(text.replace('name = "novara-romani-gamma-modes23"', 'name = "Bad Name"'))
     with pytest.raises(UsageError, match="safe name"):
         family_file(str(bad), family_data(str(bad)))
+
+
+@pytest.mark.parametrize("edit, message", [
+    (lambda c: c["family"].__setitem__("name", 3), 'family: name: expected a string, found int'),
+    (lambda c: c["family"].__setitem__("name", "x" * 65), 'family: name: a string of 65 characters exceeds the limit 64'),
+    (lambda c: c["family"].__setitem__("name", "Upper"), "family: name 'Upper' is not a safe name"),
+    (lambda c: c["family"].__setitem__("delta", []), 'family: delta must be a table of one or more of alpha, beta, gamma'),
+    (lambda c: c["family"].__setitem__("delta", {"gamma": {"2": "1"}}), 'family: delta gamma: a table with a default and at most 63 index overrides'),
+    (lambda c: c["family"].__setitem__("delta", {"gamma": {"default": "cos("}}), "family: delta gamma[default]: expected a number, name or '(', found end of text in 'cos('"),
+    (lambda c: c["family"].__setitem__("delta", {"gamma": {"default": "1"}}), 'family: Delta changes B_0 + C_0 (Condition 1)'),
+    (lambda c: c.__setitem__("moved", []), 'moved: expected an object, found list'),
+    (lambda c: c["moved"].__setitem__("x", 1), "moved: unknown field(s) ['x']"),
+    (lambda c: c["moved"].pop("couplings"), "moved: missing 'couplings'"),
+    (lambda c: c["moved"].__setitem__("k3", "x"), 'moved: k3: expected a list, found str'),
+    (lambda c: c["moved"].__setitem__("k3", c["moved"]["k3"] * 3), 'moved: k3: 12 entries exceed the limit 9'),
+    (lambda c: c["moved"]["k3"].__setitem__(0, []), 'moved: k3[0]: expected an object, found list'),
+    (lambda c: c["moved"]["k3"][0].__setitem__("nu", "2"), 'moved: k3[0] nu: expected an integer, found str'),
+    (lambda c: c["moved"]["k3"][0].__setitem__("nu", 1 << 21), 'moved: k3[0] nu: 2097152 is outside 0..1048576'),
+    (lambda c: c["moved"]["k3"][0].__setitem__("entry", 43), 'moved: k3[0] entry: 43 is outside 0..42'),
+    (lambda c: c["moved"]["k3"][0].__setitem__("entry", -1), 'moved: k3[0] entry: -1 is outside 0..42'),
+    (lambda c: c["moved"]["k3"][0].__setitem__("piece", [2, 4, 5]), 'moved: k3[0] piece: 3 entries, 4 required'),
+    (lambda c: c["moved"]["k3"][0].__setitem__("piece", [2, 4, 5, 43]), 'moved: k3[0] piece index 3: 43 is outside 0..42'),
+    (lambda c: c["moved"]["k3"][0].__setitem__("piece", [-1, 4, 5, 6]), 'moved: k3[0] piece index 0: -1 is outside 0..42'),
+    (lambda c: c["moved"]["k3"][0].__setitem__("s", 4), 'moved: k3[0] s: expected a string, found int'),
+    (lambda c: c["moved"]["k3"][0].__setitem__("s", "x"), "moved: k3[0] s: 'x' is not a rational 'p' or 'p/q'"),
+    (lambda c: c["moved"]["k3"][0].pop("s"), "moved: k3[0]: missing 's'"),
+    (lambda c: c["moved"].__setitem__("couplings", "x"), 'moved: couplings: expected a list, found str'),
+    (lambda c: c["moved"].__setitem__("couplings", ["2"]), 'moved: couplings[0]: expected an integer, found str'),
+    (lambda c: c["moved"].__setitem__("couplings", [9]), 'moved: couplings[0]: 9 is outside 0..8'),
+    (lambda c: c["moved"].__setitem__("couplings", [-1]), 'moved: couplings[0]: -1 is outside 0..8'),
+    (lambda c: c["moved"].__setitem__("couplings", list(range(10))), 'moved: couplings: 10 entries exceed the limit 9'),
+])
+def test_affine_records_refused_by_whole_message(edit, message):
+    """Each datum of an affine family record (N = 9, mode 2 - mode 3), malformed, refused by its whole
+    one-line message: the name, Delta (through delta_definition and the Conditions 1-3 check), moved's fields,
+    every field of a moving K3 and the couplings, with their bounds."""
+    content = json.loads(json.dumps(family_certificate(analyse_affine(NR, MODES23, ("-1/16", "1/32"), 9, name="x"))))
+    edit(content)
+    with pytest.raises(CheckFailure) as info:
+        RF.verify_family_content(content)
+    assert str(info.value) == message
+
+
+def test_a_zero_delta_of_alpha_is_accepted_by_the_checker():
+    """Delta of alpha = 0 moves nothing (A_nu unchanged): the record stays true and replays (the family file
+    reader refuses alpha outright)."""
+    content = json.loads(json.dumps(family_certificate(analyse_affine(NR, MODES23, ("-1/16", "1/32"), 9, name="x"))))
+    content["family"]["delta"] = {"alpha": {"default": "0"}, **MODES23}
+    assert RF.verify_family_content(content).segments == RF.verify_family_content(
+        json.loads(json.dumps(family_certificate(analyse_affine(NR, MODES23, ("-1/16", "1/32"), 9, name="x"))))).segments
+
+
+class _Block:
+    """A made-up 43x43 block {(i, j): value} (diagonal 1/8 unless given); indices 0..3 in a cycle (one piece
+    of four) where ``cycle``."""
+
+    def __init__(self, entries, cycle=False):
+        ring = {(0, 1): Fr(1), (1, 2): Fr(1), (2, 3): Fr(1), (3, 0): Fr(1)} if cycle else {}
+        self.entries = {(i, i): Fr(1, 8) for i in range(43)} | ring | entries
+        self.support = [sorted(j for (r, j), v in self.entries.items() if r == i and v != 0) for i in range(43)]
+
+    def entry(self, i, j):
+        return self.entries.get((i, j), Fr(0))
+
+    def size(self):
+        return 43
+
+
+@pytest.mark.parametrize("nu, moved, cycle, message", [
+    (0, {(5, 6): Fr(1)}, False, "block 0 moves with t"),
+    (1, {(5, 6): Fr(1)}, False, "block 1 moves with t"),
+    (6, {(5, 6): Fr(1)}, False, "block 6 moves with t"),
+    (3, {(0, 1): Fr(2)}, True, "block 3: entries inside its pieces move"),
+    (3, {(0, 0): Fr(1, 4), (1, 1): Fr(1, 4)}, True, "block 3: entries inside its pieces move"),
+    (3, {(5, 5): Fr(1, 4)}, True, "block 3: the moving entry (5, 5) lies in a piece of 1 indices"),
+    (3, {(5, 6): Fr(1), (6, 5): Fr(1)}, False, "block 3: the moving entries join pieces"),
+])
+def test_classify_on_made_up_blocks(monkeypatch, nu, moved, cycle, message):
+    """The checker's classification: blocks 0, 1, N - 1 may not move (N = 7); inside a piece only one diagonal
+    entry, of a piece of four; the moving entries keep the pieces."""
+    monkeypatch.setattr(RF, "fourier_block", lambda w, v: _Block(moved if (w == "w1" and v == nu) else {}, cycle))
+    with pytest.raises(CheckFailure) as info:
+        RF._classify("w0", "w1", 7)
+    assert str(info.value) == message
+
+
+def test_classify_couplings_on_made_up_blocks(monkeypatch):
+    monkeypatch.setattr(RF, "fourier_block", lambda w, v: _Block({(5, 6): Fr(1)} if (w == "w1" and v in (2, 4)) else {}))
+    assert RF._classify("w0", "w1", 7) == ([], [2, 4])
+    monkeypatch.setattr(RF, "fourier_block", lambda w, v: _Block({}))
+    assert RF._classify("w0", "w1", 7) == ([], [])
+
+
+def test_delta_definition_limits():
+    """64 entries per family (a default and 63 overrides), 400 characters per expression, 40 per key; a scheme
+    without a general rule; an override key named in a message by its first 20 characters."""
+    ok = {"default": "0", **{str(j): "0" for j in range(1, 64)}}
+    delta_definition(NR.data, {"gamma": ok}, 1)
+    with pytest.raises(ModeError, match=re.escape("delta gamma: a table with a default and at most 63 index overrides")):
+        delta_definition(NR.data, {"gamma": {**ok, "64": "0"}}, 1)
+    delta_definition(NR.data, {"gamma": {"default": "0" * 400}}, 1)
+    with pytest.raises(ModeError, match=re.escape("delta gamma: entries are strings (an expression of at most 400 characters)")):
+        delta_definition(NR.data, {"gamma": {"default": "0" * 401}}, 1)
+    delta_definition(NR.data, {"gamma": {"default": "0", "N-" + "0" * 38: "0"}}, 1)
+    with pytest.raises(ModeError, match="entries are strings"):
+        delta_definition(NR.data, {"gamma": {"default": "0", "N-" + "0" * 39: "0"}}, 1)
+    with pytest.raises(ModeError) as info:
+        delta_definition(NR.data, {"gamma": {"default": "0", "N-0000000000000000000000": "cos("}}, 1)
+    assert str(info.value).startswith("delta gamma[N-000000000000000000]: ")
+    explicit = load_scheme("deng-ma").data
+    explicit = {k: v for k, v in explicit.items() if k != "valence"} | {"valence": {"3": explicit["valence"]["3"]}} \
+        if "3" in explicit.get("valence", {}) else {"name": "x", "valence": {}}
+    for data in (explicit, {"name": "x"}, {"name": "x", "valence": []}):
+        with pytest.raises(ModeError, match=re.escape("delta gamma: the scheme needs a general rule whose gamma has a default expression")):
+            delta_definition(data, {"gamma": {"default": "0"}}, 1)
