@@ -256,15 +256,10 @@ def family_main(argv, out=None):
         print(_common_line(results), file=out)
     if args.figure is not None:
         from .family import approx_draw_family
-        from .plot import MissingMatplotlib
+        from .plot import drawn
         fmt = args.figure.rsplit(".", 1)[-1].lower()
-        try:
-            approx_draw_family(results, args.figure, fmt if fmt in ("png", "svg", "pdf") else "png")
-        except MissingMatplotlib as exc:
-            print(f"certify: error: {exc}", file=sys.stderr)
-            return 2
-        except OSError as exc:
-            print(f"certify: error: {args.figure}: {exc.strerror or exc}", file=sys.stderr)
+        if drawn(lambda: approx_draw_family(results, args.figure, fmt if fmt in ("png", "svg", "pdf") else "png"),
+                 args.figure):
             return 2
     bad = 0
     if args.out is not None:

@@ -33,7 +33,7 @@ from pathlib import Path
 from .certificate import write_atomic_bytes
 from .plot_data import PlotError, charmap_data, quadtree_data, read_certificate, spectrum_data, trend_rows
 
-__all__ = ["KINDS", "FORMATS", "STYLE", "DEFAULT_SIZE", "DEFAULT_DPI", "MissingMatplotlib", "matplotlib_module",
+__all__ = ["KINDS", "FORMATS", "STYLE", "DEFAULT_SIZE", "DEFAULT_DPI", "MissingMatplotlib", "matplotlib_module", "drawn",
            "make_figure", "figure_bytes", "render", "render_bytes", "parse_size", "plot_main"]
 
 KINDS = ("charmap", "spectrum", "quadtree", "trends")
@@ -216,6 +216,20 @@ def _run(argv):
                         zoom=_zoom(args.zoom) if args.zoom is not None else None,
                         patch=_patch(args.patch) if args.patch is not None else None)
     write_atomic_bytes(args.output, data)
+    return 0
+
+
+def drawn(draw, path, prog="certify"):
+    """Run ``draw()``, which writes a figure to ``path``: 0, or 2 after one line on standard error when
+    matplotlib is missing or the file cannot be written (the figure options of the subcommands)."""
+    try:
+        draw()
+    except MissingMatplotlib as exc:
+        print(f"{prog}: error: {exc}", file=sys.stderr)
+        return 2
+    except OSError as exc:
+        print(f"{prog}: error: {path}: {exc.strerror or exc}", file=sys.stderr)
+        return 2
     return 0
 
 

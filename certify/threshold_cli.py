@@ -80,14 +80,8 @@ def run(args, out=None):
             return 2
     if getattr(args, "figure", None):
         from .condition4 import approx_draw_region
-        from .plot import MissingMatplotlib
-        try:
-            approx_draw_region(content, args.figure)
-        except MissingMatplotlib as exc:
-            print(f"certify: error: {exc}", file=sys.stderr)
-            return 2
-        except OSError as exc:
-            print(f"certify: error: {args.figure}: {exc.strerror or exc}", file=sys.stderr)
+        from .plot import drawn
+        if drawn(lambda: approx_draw_region(content, args.figure), args.figure):
             return 2
     print(result.line() + (f" [written to {args.out}]" if args.out else ""), file=out)
     return 0

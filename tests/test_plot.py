@@ -328,3 +328,20 @@ def test_without_matplotlib_one_line_and_exit_2(monkeypatch, capsys, tmp_path):
     rc, err = run([SAMPLES[5], "--kind", "spectrum", "-o", tmp_path / "f.png"], capsys)
     assert (rc, err) == (2, INSTALL + "\n")
     assert INSTALL == "certify plot: matplotlib is not installed; pip install 'certify[plot]'"
+
+
+def test_drawn_reports_a_missing_matplotlib_and_an_unwritable_file(capsys):
+    """certify.plot.drawn, the figure option of certify threshold and certify family: 0 when the figure is
+    written; 2 and one line naming the problem otherwise."""
+    from certify.plot import MissingMatplotlib, drawn
+
+    def missing():
+        raise MissingMatplotlib("matplotlib is not installed")
+
+    def unwritable():
+        raise PermissionError(13, "Permission denied")
+    assert drawn(lambda: None, "f.png") == 0 and capsys.readouterr().err == ""
+    assert drawn(missing, "f.png") == 2
+    assert capsys.readouterr().err == "certify: error: matplotlib is not installed\n"
+    assert drawn(unwritable, "/x/f.png", prog="certify family") == 2
+    assert capsys.readouterr().err == "certify family: error: /x/f.png: Permission denied\n"
