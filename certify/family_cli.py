@@ -72,7 +72,7 @@ def family_data(text):
             data = tomllib.loads(handle.read(MAX_SCHEME_BYTES).decode("utf-8"))
     except (OSError, ValueError, RecursionError):     # TOMLDecodeError, UnicodeDecodeError, huge integers
         return None
-    return data if "family" in data else None
+    return data if "family" in data or "parameters" in data else None
 
 
 def family_file(text, data):
@@ -98,6 +98,8 @@ def family_file(text, data):
     from pathlib import Path
     from .model.scheme import load_scheme
     path = Path(text)
+    if "parameters" in data:
+        return _parametric_file(path, data)
     fam = data.get("family")
     extra = sorted(set(data) - _TOP_KEYS) + sorted(set(fam) - _FAMILY_KEYS if isinstance(fam, dict) else [])
     if data.get("format") != 1 or not isinstance(fam, dict) or extra:
@@ -128,6 +130,27 @@ def family_file(text, data):
     if "delta" in fam:
         return scheme, "affine", (data["name"], fam["delta"]), box, resolution
     return scheme, fam.get("weights", "gamma"), fam["mode"], box, resolution
+
+
+def _parametric_file(path, data):
+    """family_file for a [parameters] file (:mod:`certify.parametric`): the scheme at t = 0 (named
+    ``<name>-at-t0``), "affine", (name, Delta), box, resolution."""
+    from .model.scheme import NAME_PATTERN, SchemeError, scheme_from_data
+    from .parametric import ParameterError, parametric_family
+    if "family" in data:
+        raise UsageError(f"{path}: a file has [parameters] or [family], not both")
+    name = data.get("name")
+    if not isinstance(name, str) or not NAME_PATTERN.fullmatch(name) or len(name) > 56:
+        raise UsageError(f"{path}: a [parameters] file needs a safe name of at most 56 characters")
+    try:
+        base, delta, t, resolution = parametric_family(data)
+        box = parse_box(f"{t[0]}..{t[1]}")
+        scheme = scheme_from_data({**base, "name": f"{name}-at-t0"}, f"{path} at t = 0")
+    except ParameterError as exc:
+        raise UsageError(f"{path}: {exc}") from None
+    except SchemeError as exc:
+        raise UsageError(str(exc)) from None
+    return scheme, "affine", (name, delta), box, _resolution(resolution or str(DEFAULT_RESOLUTION))
 
 
 def run_family_file(args, data, out=None):

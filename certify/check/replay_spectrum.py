@@ -613,10 +613,14 @@ def _check_charpolys(rec, rows, pieces, F, where):
     for k, p in enumerate(rec.pieces):
         _expect(p.label == _label(pieces[k]), "block_spectra", f"{where}: piece {k}: recorded label differs "
                                                                "from the block's")
-        cp = _charpoly([[rows[i][j] for j in pieces[k]] for i in pieces[k]], F)
-        _expect(len(p.charpoly) == len(cp) and all(o.poly == c.poly for o, c in zip(p.charpoly, cp)),
-                "block_spectra", f"{where}: piece {k} ({p.label}): recorded characteristic polynomial differs "
-                                 "from the exact one")
+        if len(pieces[k]) == 1:       # det(x - a) = [-a, 1]: compared as polynomials, the recorded elements kept
+            a, cp = rows[pieces[k][0]][pieces[k][0]], p.charpoly
+            same = len(cp) == 2 and cp[1].poly == F.one.poly and cp[0].poly == -a.poly
+        else:
+            cp = _charpoly([[rows[i][j] for j in pieces[k]] for i in pieces[k]], F)
+            same = len(p.charpoly) == len(cp) and all(o.poly == c.poly for o, c in zip(p.charpoly, cp))
+        _expect(same, "block_spectra", f"{where}: piece {k} ({p.label}): recorded characteristic polynomial differs "
+                                       "from the exact one")
         polys.append(cp)
     return polys
 
@@ -624,10 +628,11 @@ def _check_charpolys(rec, rows, pieces, F, where):
 def _replay_exact_roots(rec, polys, pieces, F, where):
     """Step 3: each exact root's multiplicity in every piece (exact deflation); returns (roots, R_k)."""
     name = "block_spectra"
-    roots, rest, linear = [], list(polys), {}
+    roots, rest, by_coefficient = [], list(polys), {}
     for k, p in enumerate(polys):
-        if len(p) == 2:                          # a piece x - v: its root v, once
-            linear.setdefault(-p[0], []).append(k)
+        if len(p) == 2:                          # a piece x - v: its root v, once (grouped by -v, then negated)
+            by_coefficient.setdefault(p[0], []).append(k)
+    linear = {-c: ks for c, ks in by_coefficient.items()}
     others = [k for k, p in enumerate(polys) if len(p) != 2]
     for x in rec.roots:
         v, m, by_piece = x.value, x.mult, x.by_piece

@@ -1,0 +1,120 @@
+"""One-parameter scheme files (certify/parametric.py): the syntactic degree in t, the translation to
+S + t Delta, and the showcase file, which certifies exactly the t of the same family written with
+[family.delta]; files outside the affine class are refused with one line."""
+
+import json
+import re
+from fractions import Fraction as Fr
+from pathlib import Path
+
+import pytest
+
+from certify.api import certify_valence
+from certify.family import analyse_affine, delta_scheme
+from certify.family_cli import UsageError, family_data, family_file
+from certify.model.expr import ExpressionError, evaluate, parse
+from certify.model.field import field
+from certify.model.scheme import load_scheme, scheme_from_data
+from certify.parametric import ParameterError, degree, parametric_family, substitute
+
+ROOT = Path(__file__).resolve().parent.parent
+FILE = ROOT / "schemes" / "families" / "novara-romani-t.toml"
+NR = load_scheme("novara-romani")
+
+
+@pytest.mark.parametrize("text, d", [
+    ("1", 0), ("N*j", 0), ("cos(2*pi*j/N)", 0), ("t", 1), ("-t", 1), ("2*t + 1", 1), ("t*cos(pi/N) - 3", 1),
+    ("t/N", 1), ("(1 + t)/4 - t", 1), ("sqrt(2)*t", 1), ("t^1", 2), ("t*t", 2), ("t*(t - 1)", 2), ("1/t", 2),
+    ("N/(1 + t)", 2), ("cos(pi*t)", 2), ("sqrt(t)", 2), ("2^t", 2), ("(t + 1)*(t - 1)", 2), ("t - t", 1),
+])
+def test_degree(text, d):
+    assert degree(parse(text)) == d
+
+
+def test_substitute_replaces_t_only():
+    assert substitute("t*sqrt(2) + t", Fr(-1, 3)) == "(-1/3)*sqrt(2) + (-1/3)"
+    assert substitute("sqrt(t)", 1) == "sqrt((1/1))"
+
+
+@pytest.mark.parametrize("text", ["2*t - 1/3", "t*cos(2*pi*j/N) + 1", "(1 - t)/5"])
+def test_affine_expressions_are_s_plus_t_delta(text):
+    """e(t) = e(0) + t (e(1) - e(0)) at t = -7/3 and 5/8, exactly (N = 7, j = 3)."""
+    F, env = field(7), {"N": 7, "j": 3}
+    for t in (Fr(-7, 3), Fr(5, 8)):
+        e0, e1 = (evaluate(parse(substitute(text, v)), env, F) for v in (0, 1))
+        assert evaluate(parse(substitute(text, t)), env, F) == e0 + (e1 - e0) * t
+
+
+def test_t_is_not_defined_in_an_ordinary_scheme():
+    with pytest.raises(ExpressionError, match="variable t is not defined here"):
+        evaluate(parse("t + 1"), {"N": 5, "j": 1}, field(5))
+
+
+def test_the_showcase_file_is_the_delta_family():
+    """The file's S is Novara-Romani's weights, its Delta has those of mode 2 - mode 3: the same certified t as
+    [family.delta] (N = 7, 9)."""
+    scheme, kind, (name, delta), box, resolution = family_file(str(FILE), family_data(str(FILE)))
+    assert kind == "affine" and name == "novara-romani-t" and scheme.name == "novara-romani-t-at-t0"
+    assert box == (Fr(-1, 16), Fr(1, 32)) and set(delta) == {"gamma"}
+    modes23 = {"gamma": {"default": "cos(2*pi*2*(j-1)/N) - cos(2*pi*3*(j-1)/N)"}}
+    for N in (7, 9):
+        assert scheme.weights(N).values == NR.weights(N).values
+        assert delta_scheme(scheme, delta, 1).weights(N).values == delta_scheme(NR, modes23, 1).weights(N).values
+        a, b = analyse_affine(scheme, delta, box, N, name=name), analyse_affine(NR, modes23, box, N, name="x")
+        assert a.certified == b.certified and a.ends["lower"][0] == a.ends["upper"][0] == "a4"   # exact ends
+
+
+def test_the_file_at_a_point_is_the_family_at_that_point():
+    """Replacing t by 1/100 in the file gives the scheme S + (1/100) Delta (N = 9), which certifies."""
+    data = family_data(str(FILE))
+    base, delta, _, _ = parametric_family(data)
+    point = {k: v for k, v in data.items() if k != "parameters"}
+    point = json.loads(substitute(json.dumps(point), Fr(1, 100)))
+    at = scheme_from_data({**point, "name": "p"}, "p").weights(9)
+    assert at.values == delta_scheme(scheme_from_data({**base, "name": "b"}, "b"), delta, Fr(1, 100)).weights(9).values
+    assert certify_valence(scheme_from_data({**point, "name": "p"}, "p"), 9).certified
+
+
+def _variant(tmp_path, old, new, where=None):
+    text = FILE.read_text()
+    assert old in text
+    path = tmp_path / "f.toml"
+    path.write_text(text.replace(old, new, 1))
+    return path
+
+
+@pytest.mark.parametrize("old, new, message", [
+    ('"-9/256 + t*(cos(2*pi*2/N) - cos(2*pi*3/N))"', '"-9/256 + t*t"', "gamma[2]: '-9/256 + t*t' is not affine in t"),
+    ('"-9/256 + t*(cos(2*pi*2/N) - cos(2*pi*3/N))"', '"cos(pi*t)"', "is not affine in t"),
+    ('"1" = "1/2 + 1/(4*N)"', '"1" = "1/2 + 1/(4*N) + t"', "alpha uses t"),
+    ('t = ["-1/16", "1/32"]', 't = ["-1/16", "1/32"]\ns = ["0", "1"]', "exactly one parameter"),
+    ('t = ["-1/16", "1/32"]', 't = "0..1"', "two rationals as strings"),
+    ('name = "novara-romani-t"', 'name = "Bad"', "safe name"),
+    ('[parameters]', '[family]\nbase = "x"\n[parameters]', "not both"),
+    ('"-9/256 + t*(cos(2*pi*2/N) - cos(2*pi*3/N))"', '"-9/256 + t*("', "gamma[2]: expected"),
+])
+def test_files_outside_the_class_are_refused(tmp_path, old, new, message):
+    path = _variant(tmp_path, old, new)
+    with pytest.raises(UsageError, match=re.escape(message)):
+        family_file(str(path), family_data(str(path)))
+
+
+def test_explicit_valences_and_files_without_t(tmp_path):
+    path = _variant(tmp_path, "[valence.general]", '[valence.3]\nalpha = ["7/12", "-1/24", "-1/24"]\nbeta = ["79/256", "79/256", "-19/256"]\ngamma = ["85/256 + t", "-1/32", "-1/32"]\n\n[valence.general]')
+    with pytest.raises(UsageError, match=r"\[valence.3\] uses t"):
+        family_file(str(path), family_data(str(path)))
+    text = FILE.read_text().replace("t*(cos(2*pi*2*(j-1)/N) - cos(2*pi*3*(j-1)/N))", "0")
+    for old in (' + t*(cos(2*pi*2/N) - cos(2*pi*3/N))', ' + (cos(2*pi*2*(N-1)/N) - cos(2*pi*3*(N-1)/N))*t'):
+        assert old in text
+        text = text.replace(old, '')
+    (tmp_path / "g.toml").write_text(text)
+    with pytest.raises(UsageError, match="no weight of the general rule uses t"):
+        family_file(str(tmp_path / "g.toml"), family_data(str(tmp_path / "g.toml")))
+
+
+def test_the_command_line(tmp_path, capsys):
+    from certify.cli import main
+    assert main(["--scheme", str(FILE), "--N", "9", "--out", str(tmp_path)]) == 0
+    out = capsys.readouterr().out
+    assert "N=9 novara-romani-t: certified for t in [-11/1920, 0.0120955086819]" in out
+    assert (tmp_path / "families" / "novara-romani-t" / "N009.json").exists()
