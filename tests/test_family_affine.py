@@ -307,3 +307,96 @@ def test_delta_definition_limits():
     for data in (explicit, {"name": "x"}, {"name": "x", "valence": []}):
         with pytest.raises(ModeError, match=re.escape("delta gamma: the scheme needs a general rule whose gamma has a default expression")):
             delta_definition(data, {"gamma": {"default": "0"}}, 1)
+
+
+# ------------------------------------------------------------------ mutation run 9 (docs/mutation-testing.md)
+
+def test_mode_definition_arguments_and_names():
+    """mode_definition: k a positive int (0, -1, True, "2" refused by the whole message; 1 accepted); the
+    weights moved named in the message by 20 characters at most; the family's name per kind."""
+    for k in (0, -1, True, "2"):
+        with pytest.raises(ModeError) as info:
+            mode_definition(NR.data, k, 1)
+        assert str(info.value) == f"mode k = {k!r}: a positive integer is required"
+    assert mode_definition(NR.data, 1, 1)["name"] == "novara-romani-mode1"
+    with pytest.raises(ModeError) as info:
+        mode_definition(NR.data, 2, 1, "alpha" * 10)
+    assert str(info.value) == f"family {('alpha' * 10)[:20]!r}: the mode moves gamma or beta"
+    assert mode_definition(NR.data, 2, 1, "beta")["name"] == "novara-romani-beta-mode2"
+    assert mode_definition(NR.data, 3, 1, "gamma")["name"] == "novara-romani-mode3"
+
+
+def test_affine_check_names_and_line():
+    """The FamilyCheck of an affine certificate: scheme name, kind, family name as k and folder, its OK line."""
+    got = RF.verify_family_content(json.loads(json.dumps(
+        family_certificate(analyse_affine(NR, MODES23, ("-1/16", "1/32"), 5, name="two-modes")))))
+    assert (got.name, got.family, got.k, got.folder, got.N) == ("novara-romani", "affine", "two-modes", "two-modes", 5)
+    assert got.line() == "OK family two-modes (novara-romani + t Delta) N=5: certified [-1/16, 1/32]"
+
+
+def _content9():
+    return json.loads(json.dumps(family_certificate(analyse_affine(NR, MODES23, ("-1/16", "1/32"), 9, name="x"))))
+
+
+def test_affine_messages_in_full():
+    """Whole messages: another kind's field in an affine record, a missing kind, the recorded K3 that do not
+    match, A_nu changed, and Delta leaving the field (N = 7: cos(pi j / 7) needs Q(zeta_14)), on both sides."""
+    cases = [
+        (lambda c: c["family"].__setitem__("mode", 2), "family: unknown field(s) ['mode']"),
+        (lambda c: c["family"].pop("kind"), "family: missing 'kind'"),
+        (lambda c: c["moved"]["k3"][1].__setitem__("s", "-4"),
+         "moved: the recorded moving K3 are not the blocks' (nu, entry, piece, s)"),
+        (lambda c: c["family"].__setitem__("delta", {"alpha": {"default": "cos(2*pi*2*(j-1)/N)"}, **MODES23}),
+         "family: Delta changes A_nu (Conditions 1-3)"),
+    ]
+    for edit, message in cases:
+        content = _content9()
+        edit(content)
+        with pytest.raises(CheckFailure) as info:
+            RF.verify_family_content(content)
+        assert str(info.value) == message
+    content = json.loads(json.dumps(family_certificate(analyse_affine(NR, MODE2, (0, Fr(1, 64)), 7, name="x"))))
+    content["family"]["delta"] = {"gamma": {"default": "cos(pi*(j-1)/N)/1000"}}
+    with pytest.raises(CheckFailure) as info:
+        RF.verify_family_content(content)
+    assert str(info.value) == "family: S_1 leaves the field of the scheme"
+    with pytest.raises(FamilyError) as info:
+        analyse_affine(NR, content["family"]["delta"], (0, 1), 7, name="x")
+    assert str(info.value) == "Delta needs Q(zeta_14), the scheme Q(zeta_7)"
+
+
+def test_an_irrational_move_of_k3_is_refused():
+    """N = 8, Delta = sqrt(2) times mode 2 (sqrt(2) lies in Q(zeta_8)): C_2 moves by 2 sqrt(2), irrational: the
+    producer refuses it, and a record claiming it is refused by the checker's classification."""
+    delta = {"gamma": {"default": "sqrt(2)*cos(2*pi*2*(j-1)/N)"}}
+    with pytest.raises(FamilyError, match="moves by"):
+        analyse_affine(NR, delta, (0, 1), 8, name="x")
+    content = json.loads(json.dumps(family_certificate(analyse_affine(NR, MODE2, (0, Fr(1, 64)), 8, name="x"))))
+    content["family"]["delta"] = delta
+    with pytest.raises(CheckFailure) as info:
+        RF.verify_family_content(content)
+    assert str(info.value) == "block 2: the entry (2, 2) moves by an irrational amount"
+
+
+def test_mode_blocks_messages(monkeypatch):
+    """_mode_blocks names at most three moving K3 and three coupling blocks, and says "nothing" when no block
+    moves; a gamma mode record checked against four moving K3 (mode 2 - mode 3 at N = 9)."""
+    from certify.check.replay_family import _mode_blocks
+    mode9 = json.loads(json.dumps(family_certificate(analyse(NR, 2, (0, Fr(1, 64)), 9))))
+    w0, w1 = NR.weights(9), delta_scheme(NR, MODES23, 1).weights(9)
+    with pytest.raises(CheckFailure) as info:
+        _mode_blocks(mode9, w0, w1, 9, 2, "gamma")
+    assert str(info.value) == (
+        "moved: the blocks move block 2: K3 entry (2, 2) of [2, 4, 5, 6] by 9/2; block 3: K3 entry (2, 2) of "
+        "[2, 4, 5, 6] by -9/2; block 6: K3 entry (2, 2) of [2, 4, 5, 6] by -9/2, not the recorded entry (2, 2) of "
+        "[2, 4, 5, 6] of blocks 2, 7 by 9/2")
+    beta = json.loads(json.dumps(family_certificate(analyse(NR, 2, (-1, 1), 7, family="beta"))))
+    monkeypatch.setattr(RF, "fourier_block", lambda w, v: _Block({(5, 6): Fr(1)} if (w == "w1" and 2 <= v <= 5) else {}))
+    with pytest.raises(CheckFailure) as info:
+        _mode_blocks(beta, "w0", "w1", 7, 2, "beta")
+    assert str(info.value) == ("moved: the blocks move block 2: couplings; block 3: couplings; block 4: couplings, "
+                               "not only couplings of blocks 2, 5")
+    monkeypatch.setattr(RF, "fourier_block", lambda w, v: _Block({}))
+    with pytest.raises(CheckFailure) as info:
+        _mode_blocks(beta, "w0", "w1", 7, 2, "beta")
+    assert str(info.value) == "moved: the blocks move nothing, not only couplings of blocks 2, 5"

@@ -134,7 +134,7 @@ def _schemes(content, N, k, family):
         w0, w1 = scheme.weights(N), moved.weights(N)
     except (ModeError, SchemeError) as exc:
         raise CheckFailure(f"family: {exc}") from None
-    expect(w0.field.M == w1.field.M, "family: the mode leaves the field of the scheme")
+    expect(w0.field.M == w1.field.M, "family: S_1 leaves the field of the scheme")
     expect(real(w1) and symmetric(w1, N), "family: S_1 is not real and reflection-symmetric")
     if family == AFFINE:       # Conditions 1-3 read A_nu and B_0 + C_0 only: unchanged, so S's for every t
         expect(fourier_sums(w0, "alpha") == fourier_sums(w1, "alpha"), "family: Delta changes A_nu (Conditions 1-3)")
