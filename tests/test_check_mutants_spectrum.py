@@ -1264,3 +1264,16 @@ def test_state_reads_the_claims_as_a_list():
     with pytest.raises(CheckFailure) as info:
         rs._state(r)
     assert str(info.value) == "claims: expected a list, found dict"
+
+
+@pytest.mark.parametrize("charpoly", [["1/16", "2"], ["1/16", "1", "0"], ["1/8", "1"], ["1/16"], ["-1/16", "1"]])
+def test_a_single_point_piece_needs_its_exact_charpoly(charpoly):
+    """The fast path of _check_charpolys for a piece of one index a: the recorded polynomial is exactly [-a, 1]
+    (a wrong leading coefficient, a longer or shorter list, a wrong constant are refused by name; kills
+    _check_charpolys 21, 22 of run 9c).  Piece 3 of block 1 (N = 5) is {(3,0)}, a = -1/16."""
+    def edit(content):
+        piece = block(content, 1)["pieces"][3]
+        assert piece["label"] == "{(3,0)}" and piece["charpoly"] == ["1/16", "1"]
+        piece["charpoly"] = charpoly
+    assert _tampered(edit) == ("claim block_spectra: block 1: piece 3 ({(3,0)}): recorded characteristic "
+                               "polynomial differs from the exact one")
