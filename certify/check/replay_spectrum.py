@@ -1023,8 +1023,9 @@ def _check_bounds(blocks, others):
         bound, mine = b.bound, others.get(b.nu, [])
         _expect(all(_covered(k, o, bound, bn) for k, o in mine), bn,
                 f"block {b.nu}: recorded max_other_modulus {_short(bound)} is not an upper bound of the moduli")
+        low = bound / (1 + TIGHT)                       # (once per block: each disc keeps its comparisons with it)
         if all(k == "exact" or o[0].ok for k, o in mine):
-            _expect(any(_attains(k, o, bound / (1 + TIGHT), bn) for k, o in mine) if mine else bound == 0, bn,
+            _expect(any(_attains(k, o, low, bn) for k, o in mine) if mine else bound == 0, bn,
                     f"block {b.nu}: recorded max_other_modulus {_short(bound)} exceeds the largest modulus")
 
 
