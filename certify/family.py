@@ -30,7 +30,7 @@ and bounded_curvature_spectrum fails (C1 is not affected while the roots stay be
 here).  Conditions 1-3 and the symmetry are unchanged: the mode has no nu = 0 part and is symmetric;
 Condition 4 (which "certified" does not need) moves at nu = k, N - k.
 
-(beta) :func:`_beta_couplings`: only entries between pieces move, no eigenvalue depends on t, S_t is
+(beta) :func:`classify` finds only entries between pieces moving, so no eigenvalue depends on t and S_t is
 certified for every t.  (affine) :func:`analyse_affine`: S_t = S + t Delta for a declared Delta of beta
 and gamma; every block is classified (:func:`classify`: unchanged, couplings only, or also its K3's C_nu by
 s_nu != 0), blocks 0, 1, N - 1 must not move and A_nu, B_0 + C_0 (Conditions 1-3) must not change; S_t is
@@ -118,7 +118,6 @@ class FamilyResult:
         return (f"{head}: certified for t in {'[' if lo_closed else '('}{_short(lo)}, {_short(hi)}"
                 f"{']' if hi_closed else ')'} of the {box}, not certified for the other t of the box ({ends})")
 
-
     def _affine_line(self, head, box):
         couplings = self.moved["couplings"]
         moved = (f"K3 moves in blocks {[m.nu for m in self.k3]}" if self.k3 else "no K3 moves") + \
@@ -158,30 +157,6 @@ def show_number(v):
     return f"{v.mid().str(12, radius=False)} (+- {v.rad().str(2, radius=False)})"
 
 
-def _moving_blocks(w0, w1, N, k):
-    """Yields (nu, block of S, block of S_1, the entries that differ) for nu = k, N - k, in the order of nu;
-    FamilyError when it reaches another block that differs (the theorem does not apply)."""
-    for nu in range(N):
-        b0, b1 = fourier_block(w0, nu), fourier_block(w1, nu)
-        diff = [(i, j) for i in range(b0.size()) for j in range(b0.size()) if b0.entry(i, j) != b1.entry(i, j)]
-        if nu in (k, N - k):
-            yield nu, b0, b1, diff
-        elif diff:
-            raise FamilyError(f"block {nu} changes with t (entries {diff[:3]})")
-
-
-def _block_difference(w0, w1, N, k):
-    """Step 2: {nu: (i, block of S, block of S_1)} for nu = k, N - k, or raise FamilyError (the theorem does
-    not apply)."""
-    out = {}
-    for nu, b0, b1, diff in _moving_blocks(w0, w1, N, k):
-        if len(diff) != 1 or diff[0][0] != diff[0][1]:
-            raise FamilyError(f"block {nu} changes in entries {diff[:4]}, not in one diagonal entry")
-        i = diff[0][0]
-        out[nu] = (i, b0, b1)
-    return out
-
-
 class _Support:
     """The dependency graph of two blocks together (an entry is an edge if it is nonzero in either): the
     graph of block(t) for every t but finitely many, and a supergraph of every block(t)'s."""
@@ -191,20 +166,6 @@ class _Support:
 
     def size(self):
         return len(self.support)
-
-
-def _beta_couplings(w0, w1, N, k):
-    """For a beta mode: every block but k, N - k equals S's; in those two, every entry that moves joins two
-    different pieces, and the pieces of S's block are also those of the graph of both blocks together, so
-    (entries affine in t) every block(t) has S's pieces with S's diagonal blocks: no eigenvalue moves."""
-    for nu, b0, b1, diff in _moving_blocks(w0, w1, N, k):
-        pieces = dependency_pieces(b0)
-        if sorted(dependency_pieces(_Support(b0, b1))) != sorted(pieces):        # the same pieces, any order
-            raise FamilyError(f"block {nu}: the moving entries join pieces")
-        where = {i: n for n, p in enumerate(pieces) for i in p}
-        inside = [(i, j) for i, j in diff if where[i] == where[j]]
-        if inside:
-            raise FamilyError(f"block {nu}: entries {inside[:3]} inside a piece move")
 
 
 def _check_piece(F, nu, N, i, b0, b1, C0):
@@ -276,7 +237,7 @@ def _clip(ends, box):
 
 def analyse(scheme, k, box, N, max_depth=10, family="gamma"):
     """The :class:`FamilyResult` at valence N of the family S_t, t in the closed rational box (a, b), moving
-    ``family`` ("gamma": module docstring; "beta": :func:`_beta_couplings`)."""
+    ``family`` ("gamma": module docstring; "beta": only couplings move, :func:`classify`)."""
     from .api import certify_valence
     box = (Fraction(box[0]), Fraction(box[1]))
     out = FamilyResult(N, k, box, family)
@@ -297,13 +258,15 @@ def analyse(scheme, k, box, N, max_depth=10, family="gamma"):
     if not symmetry_claim(w1).result:
         raise FamilyError(f"the mode breaks the reflection symmetry of {scheme.name}'s rules")
     out.base = base.content
+    moving = classify(w0, w1, N)
     if family == "beta":
-        _beta_couplings(w0, w1, N, k)
+        if moving != {k: None, N - k: None}:
+            raise FamilyError(f"the mode moves {_moves(moving)}, not only couplings of blocks {k}, {N - k}")
         out.moved, out.certified = {"blocks": [k, N - k]}, (box[0], box[1], True, True)
         return out
-    F, C = w0.field, fourier_sums(w0, "gamma")
-    for nu, (i, b0, b1) in sorted(_block_difference(w0, w1, N, k).items()):
-        s, c, piece = _check_piece(F, nu, N, i, b0, b1, C[nu])
+    if set(moving) != {k, N - k} or moving[k] is None or moving[k] != moving[N - k]:
+        raise FamilyError(f"the mode moves {_moves(moving)}, not only K3 of blocks {k}, {N - k}")
+    (i, piece, s), C, c = moving[k], fourier_sums(w0, "gamma"), w0.field.cos_turns(Fraction(k, N))
     out.c = c
     out.moved = {"blocks": [k, N - k], "entry": i, "piece": piece, "s": s}
     if not admissible(c, C[k]):
@@ -372,6 +335,12 @@ def classify(w0, w1, N):
         s, _, piece = _check_piece(F, nu, N, i, b0, b1, C[nu])
         out[nu] = (i, piece, s)
     return out
+
+
+def _moves(moving):
+    """The blocks that move (:func:`classify`), for a message."""
+    return "; ".join(f"block {nu}: " + ("couplings" if m is None else f"K3 entry ({m[0]}, {m[0]}) by {m[2]}")
+                     for nu, m in sorted(moving.items())) or "nothing"
 
 
 def _t_ends(interval, C0, s):

@@ -400,3 +400,21 @@ def test_mode_blocks_messages(monkeypatch):
     with pytest.raises(CheckFailure) as info:
         _mode_blocks(beta, "w0", "w1", 7, 2, "beta")
     assert str(info.value) == "moved: the blocks move nothing, not only couplings of blocks 2, 5"
+
+
+@pytest.mark.parametrize("family, moving, message", [
+    ("beta", {2: (2, [2, 4, 5, 6], Fr(1)), 5: None},
+     "the mode moves block 2: K3 entry (2, 2) by 1; block 5: couplings, not only couplings of blocks 2, 5"),
+    ("gamma", {2: None, 5: None}, "the mode moves block 2: couplings; block 5: couplings, not only K3 of blocks 2, 5"),
+    ("gamma", {}, "the mode moves nothing, not only K3 of blocks 2, 5"),
+    ("gamma", {2: (2, [2, 4, 5, 6], Fr(1)), 5: (2, [2, 4, 5, 6], Fr(2))},
+     "the mode moves block 2: K3 entry (2, 2) by 1; block 5: K3 entry (2, 2) by 2, not only K3 of blocks 2, 5"),
+])
+def test_the_producer_checks_a_mode_by_the_classification(monkeypatch, family, moving, message):
+    """analyse() of a mode takes the classification of every block (certify.family.classify): a beta mode must
+    move only couplings of blocks k, N - k, a gamma mode only their K3, alike."""
+    import certify.family as fam
+    monkeypatch.setattr(fam, "classify", lambda w0, w1, N: moving)
+    with pytest.raises(FamilyError) as info:
+        analyse(NR, 2, (0, Fr(1, 64)), 7, family=family)
+    assert str(info.value) == message
