@@ -585,13 +585,18 @@ def approx_draw_family(results, out, fmt="png"):
                 ax.plot([lo, hi], [r.N, r.N], color="tab:green", lw=7, solid_capstyle="butt")
         ax.axvline(0, color="0.3", lw=0.8)
         family = done[0].family if done else "gamma"
-        ax.set_xlabel("t  (gamma_j + t cos(2 pi k (j - 1) / N))" if family == "gamma" else
-                      "t  (beta_j + t (cos(2 pi k (j - 1) / N) + cos(2 pi k (j - 2) / N)))")
+        ax.set_xlabel({"gamma": "t  (gamma_j + t cos(2 pi k (j - 1) / N))",
+                       "beta": "t  (beta_j + t (cos(2 pi k (j - 1) / N) + cos(2 pi k (j - 2) / N)))",
+                       "affine": "t  (S + t Delta)"}[family])
         ax.set_ylabel("valence N")
         ax.set_yticks([r.N for r in done])
         ax.invert_yaxis()
-        name, k = (done[0].base["scheme"]["name"], done[0].k) if done else ("", "")
-        ax.set_title(f"{name}, {family} mode k = {k}: certified t (green) within the box (grey)")
+        if family == "affine":
+            title = f"{done[0].name}: certified t (green) within the box (grey)"
+        else:
+            name, k = (done[0].base["scheme"]["name"], done[0].k) if done else ("", "")
+            title = f"{name}, {family} mode k = {k}: certified t (green) within the box (grey)"
+        ax.set_title(title)
         data = figure_bytes(fig, fmt)
     write_atomic_bytes(out, data)
     return data

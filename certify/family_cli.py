@@ -153,6 +153,18 @@ def _parametric_file(path, data):
     return scheme, "affine", (name, delta), box, _resolution(resolution or str(DEFAULT_RESOLUTION))
 
 
+def _file_results(args, data, valences):
+    """(results, resolution) of a family file for ``certify family --scheme FILE`` (no --mode, --t, --family)."""
+    if args.mode is not None or args.t is not None or args.family != "gamma":
+        raise UsageError(f"{args.scheme}: a family file gives the family and the box (no --mode, --t, --family)")
+    scheme, weights, k, box, resolution = family_file(args.scheme, data)
+    if weights == "affine":
+        from .family import analyse_affine
+        name, delta = k
+        return [analyse_affine(scheme, delta, box, N, args.max_depth, name) for N in valences], resolution
+    return [analyse(scheme, k, box, N, args.max_depth, weights) for N in valences], resolution
+
+
 def run_family_file(args, data, out=None):
     """``certify --scheme family.toml --N ...`` (``data``: the file parsed by :func:`family_data`): as
     ``certify family`` with the file's base, weights, mode and box, writing the family certificates to
@@ -176,11 +188,12 @@ def run_family_file(args, data, out=None):
 
 def _parser():
     p = argparse.ArgumentParser(prog="certify family", description=DESCRIPTION)
-    p.add_argument("--scheme", required=True, help="a scheme name or file (its general rule's gamma is moved)")
-    p.add_argument("--mode", required=True, type=int, help="the Fourier mode k (2 <= k < N/2)")
+    p.add_argument("--scheme", required=True, help="a scheme name or file (its general rule's gamma is moved), or a "
+                                                   "family file (schemes/families/*.toml: then no --mode, --t, --family)")
+    p.add_argument("--mode", type=int, help="the Fourier mode k (2 <= k < N/2)")
     p.add_argument("--family", choices=("gamma", "beta"), default="gamma",
                    help="the weights moved: gamma (default; the piece K3 moves) or beta (only couplings move)")
-    p.add_argument("--t", required=True, help="the parameter box a..b (rationals)")
+    p.add_argument("--t", help="the parameter box a..b (rationals)")
     p.add_argument("--N", required=True, help="valences: a..b, a,b,c or a mix")
     p.add_argument("--max-depth", type=int, default=10, help="Condition 5.a's depth cap for the base scheme")
     p.add_argument("--json", action="store_true", help="one JSON object per valence instead of text")
@@ -261,15 +274,21 @@ def family_main(argv, out=None):
     out = sys.stdout if out is None else out
     args = _parser().parse_args(argv)
     try:
-        box = parse_box(args.t)
         valences = parse_valences(args.N)
         if not 0 <= args.max_depth <= 30:
             raise UsageError("--max-depth: use 0..30")
-        if args.mode < 2:
-            raise UsageError(f"--mode: {args.mode} (use an integer k >= 2; the theorem also needs k < N/2)")
-        resolution = _resolution(args.resolution)
-        scheme = load_scheme(args.scheme)
-        results = [analyse(scheme, args.mode, box, N, args.max_depth, args.family) for N in valences]
+        data = family_data(args.scheme)
+        if data is not None:
+            results, resolution = _file_results(args, data, valences)
+        else:
+            if args.mode is None or args.t is None:
+                raise UsageError("--mode and --t are required with a scheme (a family file gives them)")
+            box = parse_box(args.t)
+            if args.mode < 2:
+                raise UsageError(f"--mode: {args.mode} (use an integer k >= 2; the theorem also needs k < N/2)")
+            resolution = _resolution(args.resolution)
+            scheme = load_scheme(args.scheme)
+            results = [analyse(scheme, args.mode, box, N, args.max_depth, args.family) for N in valences]
     except (UsageError, FamilyError, SchemeError, ValueError) as exc:
         print(f"certify: error: {exc}", file=sys.stderr)
         return 2

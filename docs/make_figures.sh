@@ -22,3 +22,5 @@ ls -l "$OUT"
 # the family showcase (certify family proves the intervals first; the figure draws them)
 "$PY" -m certify.cli family --scheme novara-romani --mode 2 --t=-1/4..1/32 --N 5..20 \
      --figure "$OUT/family-novara-romani-mode2.png" > /dev/null
+"$PY" -m certify.cli family --scheme schemes/families/novara-romani-t.toml --N 5..20 \
+     --figure "$OUT/family-novara-romani-t.png" > /dev/null

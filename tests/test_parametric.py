@@ -118,3 +118,16 @@ def test_the_command_line(tmp_path, capsys):
     out = capsys.readouterr().out
     assert "N=9 novara-romani-t: certified for t in [-11/1920, 0.0120955086819]" in out
     assert (tmp_path / "families" / "novara-romani-t" / "N009.json").exists()
+
+
+def test_certify_family_takes_a_family_file(tmp_path, capsys):
+    """certify family --scheme FILE: the file gives the family and the box (--json per valence); --mode or --t
+    with a file, or neither with a scheme, is a one-line error, exit 2."""
+    from certify.family_cli import family_main
+    assert family_main(["--scheme", str(FILE), "--N", "5,9", "--json"]) == 0
+    rows = [json.loads(line) for line in capsys.readouterr().out.splitlines()]
+    assert [(r["N"], r["family"], r["certified"]["lo"]) for r in rows] == [(5, "affine", "-1/16"), (9, "affine", "-11/1920")]
+    assert family_main(["--scheme", str(FILE), "--N", "9", "--mode", "2"]) == 2
+    assert "a family file gives the family and the box" in capsys.readouterr().err
+    assert family_main(["--scheme", "novara-romani", "--N", "9"]) == 2
+    assert "--mode and --t are required with a scheme" in capsys.readouterr().err
