@@ -260,6 +260,9 @@ def _common_line(results):
 
 def _json(r):
     out = {"N": r.N, "k": r.k, "family": r.family, "box": [str(r.box[0]), str(r.box[1])], "why": r.why}
+    if r.family == "affine":
+        from .model.canonical import content_hash
+        out.update(k=r.name, delta=r.delta, delta_sha256=content_hash(r.delta))
     if not r.why:
         out["ends"] = {side: {"condition": cond, "t": show_number(v)} for side, (cond, v) in r.ends.items()}
         out["certified"] = None if r.certified is None else {

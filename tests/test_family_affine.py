@@ -17,6 +17,7 @@ from certify.check.verify import verify_paths
 from certify.family import FamilyError, analyse, analyse_affine, delta_scheme, family_certificate, segments
 from certify.family_cli import UsageError, family_data, family_file
 from certify.model.family import ModeError, delta_definition, mode_definition
+from certify.model.canonical import content_hash
 from certify.model.scheme import load_scheme, scheme_from_data
 
 NR = load_scheme("novara-romani")
@@ -331,7 +332,22 @@ def test_affine_check_names_and_line():
     got = RF.verify_family_content(json.loads(json.dumps(
         family_certificate(analyse_affine(NR, MODES23, ("-1/16", "1/32"), 5, name="two-modes")))))
     assert (got.name, got.family, got.k, got.folder, got.N) == ("novara-romani", "affine", "two-modes", "two-modes", 5)
-    assert got.line() == "OK family two-modes (novara-romani + t Delta) N=5: certified [-1/16, 1/32]"
+    assert got.delta_sha256 == content_hash(MODES23) and got.delta_sha256.startswith("5b4a840898414e11")
+    assert got.line() == ("OK family two-modes (novara-romani + t Delta, Delta sha256 5b4a840898414e11) N=5: "
+                          "certified [-1/16, 1/32]")
+
+
+def test_the_ok_line_names_delta():
+    """Another Delta under the same family name (a beta mode, certified for every t: a true record) replays,
+    and its OK line shows another Delta digest: the name alone does not say what was certified."""
+    content = json.loads(json.dumps(family_certificate(analyse_affine(NR, MODES23, ("-1/16", "1/32"), 7, name="x"))))
+    beta = {"beta": {"default": "cos(2*pi*2*(j-1)/N) + cos(2*pi*2*(j-2)/N)"}}
+    content["family"]["delta"] = beta
+    content["moved"] = {"k3": [], "couplings": [2, 5]}
+    content["segments"] = [{"from": "-1/16", "to": "1/32", "verdict": "certified"}]
+    got = RF.verify_family_content(content)
+    assert got.delta_sha256 == content_hash(beta) != content_hash(MODES23)
+    assert f"Delta sha256 {content_hash(beta)[:16]}" in got.line()
 
 
 def _content9():

@@ -43,6 +43,7 @@ strict sign on a failing segment for every moving K3).  With no moving K3: one c
 from fractions import Fraction
 
 from ..model.blocks import dependency_pieces, fourier_block, fourier_sums
+from ..model.canonical import content_hash
 from ..model.family import AFFINE, KINDS, ModeError, delta_definition, mode_definition
 from ..model.scheme import NAME_PATTERN, SchemeError, scheme_from_data
 from .decode import array, integer, mapping, rational, string
@@ -64,14 +65,16 @@ MAX_RATIONAL = 200            # characters of a recorded rational t
 class FamilyCheck:
     """A family certificate that replays: scheme, weights moved, mode, N and the verified segments."""
 
-    def __init__(self, name, family, k, N, segments, folder=None):
+    def __init__(self, name, family, k, N, segments, folder=None, delta=None):
         self.name, self.family, self.k, self.N, self.segments = name, family, k, N, segments
         self.folder = folder or (f"{name}-mode{k}" if family == "gamma" else f"{name}-{family}-mode{k}")
+        self.delta_sha256 = None if delta is None else content_hash(delta)   # what an affine family's name stands for
 
     def line(self):
         parts = ", ".join(f"{v} [{p}, {q}]" for p, q, v in self.segments)
         if self.family == AFFINE:
-            return f"OK family {self.folder} ({self.name} + t Delta) N={self.N}: {parts}"
+            return (f"OK family {self.folder} ({self.name} + t Delta, Delta sha256 {self.delta_sha256[:16]}) "
+                    f"N={self.N}: {parts}")
         return f"OK family {self.name} {self.family} mode k={self.k} N={self.N}: {parts}"
 
 
@@ -330,7 +333,8 @@ def _affine(content, scheme, w0, w1, N, name, box, resolution):
                 for n, nu in enumerate(array(moved["couplings"], "moved: couplings", max_len=N))]
     expect(recorded == couplings, f"moved: the blocks whose couplings only move are {couplings}")
     moving = [(c, C0, s) for _, _, _, s, c, C0 in k3]
-    return FamilyCheck(scheme.name, AFFINE, name, N, _moving_segments(content, box, resolution, moving), folder=name)
+    return FamilyCheck(scheme.name, AFFINE, name, N, _moving_segments(content, box, resolution, moving), folder=name,
+                       delta=content["family"]["delta"])
 
 
 def verify_family_content(content):
