@@ -98,6 +98,7 @@ class FamilyResult:
     delta: dict = dc_field(default=None, repr=False)    # affine: Delta, {family: {index: expression}}
     k3: list = dc_field(default=None, repr=False)       # affine: the moving K3 (Moving), by nu
     binding: dict = None             # affine: side -> the nu whose end bounds the certified t
+    source: dict = dc_field(default=None, repr=False)   # affine: the [parameters] file S and Delta come from
 
     def line(self):
         head = f"N={self.N} {self.name}" if self.family == "affine" else \
@@ -374,16 +375,17 @@ def _table3_unchanged(w0, w1):
         raise FamilyError("Delta changes B_0 + C_0 (Condition 1)")
 
 
-def analyse_affine(scheme, delta, box, N, max_depth=10, name="family"):
+def analyse_affine(scheme, delta, box, N, max_depth=10, name="family", source=None):
     """The :class:`FamilyResult` (family "affine") at valence N of S_t = S + t Delta, t in the closed
     rational box: S certified at N; S_1 real, symmetric, in S's field, with S's Conditions 1-3
     (:func:`_table3_unchanged`); every block in one of the two classes (:func:`classify`); then S_t is
     certified exactly for the t at which every moving K3 is admissible: the intersection of the intervals
-    of the gamma theorem, one per moving block (module docstring)."""
+    of the gamma theorem, one per moving block (module docstring).  ``source``: the [parameters] file that S
+    and Delta were translated from (:mod:`certify.model.parametric`), recorded in the certificate."""
     from .api import certify_valence
     box = (Fraction(box[0]), Fraction(box[1]))
     out = FamilyResult(N, 0, box, "affine")
-    out.name, out.delta = name, delta
+    out.name, out.delta, out.source = name, delta, source
     if N in scheme.explicit_valences() or not scheme.defines(N):
         out.why = f"{scheme.name} has no general rule at N = {N}"
         return out
@@ -551,7 +553,7 @@ def family_certificate(r, step=DEFAULT_RESOLUTION):
     segs = segments(r, step)
     if r.family == "affine":
         family = {"kind": AFFINE, "name": r.name, "delta": r.delta, "box": [str(r.box[0]), str(r.box[1])],
-                  "resolution": str(step)}
+                  "resolution": str(step), **({"source": r.source} if r.source is not None else {})}
         moved = {"k3": [{**m, "s": str(m["s"])} for m in r.moved["k3"]], "couplings": r.moved["couplings"]}
     else:
         family = {"kind": kind_of(r.family), "mode": r.k, "box": [str(r.box[0]), str(r.box[1])],

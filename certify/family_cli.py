@@ -78,7 +78,7 @@ def family_data(text):
 def family_file(text, data):
     """(base scheme, weights moved, mode k, box, resolution) from the parsed family file ``data``
     (:func:`family_data`) read from the path ``text``; for an affine family (a [family.delta] table, S + t Delta)
-    (base scheme, "affine", (name, delta), box, resolution):
+    (base scheme, "affine", (name, delta, source: None, or a [parameters] file's data), box, resolution):
 
         format = 1
         name = "nr-gamma-mode2"
@@ -128,15 +128,15 @@ def family_file(text, data):
     relative = path.parent / base
     scheme = load_scheme(str(relative) if relative.suffix == ".toml" else base)
     if "delta" in fam:
-        return scheme, "affine", (data["name"], fam["delta"]), box, resolution
+        return scheme, "affine", (data["name"], fam["delta"], None), box, resolution
     return scheme, fam.get("weights", "gamma"), fam["mode"], box, resolution
 
 
 def _parametric_file(path, data):
-    """family_file for a [parameters] file (:mod:`certify.parametric`): the scheme at t = 0 (named
-    ``<name>-at-t0``), "affine", (name, Delta), box, resolution."""
+    """family_file for a [parameters] file (:mod:`certify.model.parametric`): the scheme at t = 0 (named
+    ``<name>-at-t0``), "affine", (name, Delta, the file's data: recorded as the family's source), box, resolution."""
     from .model.scheme import NAME_PATTERN, SchemeError, scheme_from_data
-    from .parametric import ParameterError, parametric_family
+    from .model.parametric import ParameterError, base_name, parametric_family
     if "family" in data:
         raise UsageError(f"{path}: a file has [parameters] or [family], not both")
     name = data.get("name")
@@ -145,12 +145,12 @@ def _parametric_file(path, data):
     try:
         base, delta, t, resolution = parametric_family(data)
         box = parse_box(f"{t[0]}..{t[1]}")
-        scheme = scheme_from_data({**base, "name": f"{name}-at-t0"}, f"{path} at t = 0")
+        scheme = scheme_from_data({**base, "name": base_name(name)}, f"{path} at t = 0")
     except ParameterError as exc:
         raise UsageError(f"{path}: {exc}") from None
     except SchemeError as exc:
         raise UsageError(str(exc)) from None
-    return scheme, "affine", (name, delta), box, _resolution(resolution or str(DEFAULT_RESOLUTION))
+    return scheme, "affine", (name, delta, data), box, _resolution(resolution or str(DEFAULT_RESOLUTION))
 
 
 def _file_results(args, data, valences):
@@ -160,8 +160,8 @@ def _file_results(args, data, valences):
     scheme, weights, k, box, resolution = family_file(args.scheme, data)
     if weights == "affine":
         from .family import analyse_affine
-        name, delta = k
-        return [analyse_affine(scheme, delta, box, N, args.max_depth, name) for N in valences], resolution
+        name, delta, source = k
+        return [analyse_affine(scheme, delta, box, N, args.max_depth, name, source) for N in valences], resolution
     return [analyse(scheme, k, box, N, args.max_depth, weights) for N in valences], resolution
 
 
@@ -174,8 +174,8 @@ def run_family_file(args, data, out=None):
     scheme, weights, k, box, resolution = family_file(args.scheme, data)
     if weights == "affine":
         from .family import analyse_affine
-        name, delta = k
-        results = [analyse_affine(scheme, delta, box, N, args.max_depth, name) for N in parse_valences(args.N)]
+        name, delta, source = k
+        results = [analyse_affine(scheme, delta, box, N, args.max_depth, name, source) for N in parse_valences(args.N)]
     else:
         results = [analyse(scheme, k, box, N, args.max_depth, weights) for N in parse_valences(args.N)]
     for r in results:

@@ -1,4 +1,4 @@
-"""One-parameter scheme files (certify/parametric.py): the syntactic degree in t, the translation to
+"""One-parameter scheme files (certify/model/parametric.py): the syntactic degree in t, the translation to
 S + t Delta, and the showcase file, which certifies exactly the t of the same family written with
 [family.delta]; files outside the affine class are refused with one line."""
 
@@ -15,7 +15,7 @@ from certify.family_cli import UsageError, family_data, family_file
 from certify.model.expr import ExpressionError, evaluate, parse
 from certify.model.field import field
 from certify.model.scheme import load_scheme, scheme_from_data
-from certify.parametric import ParameterError, degree, parametric_family, substitute
+from certify.model.parametric import ParameterError, degree, parametric_family, substitute
 
 ROOT = Path(__file__).resolve().parent.parent
 FILE = ROOT / "schemes" / "families" / "novara-romani-t.toml"
@@ -53,9 +53,9 @@ def test_t_is_not_defined_in_an_ordinary_scheme():
 def test_the_showcase_file_is_the_delta_family():
     """The file's S is Novara-Romani's weights, its Delta has those of mode 2 - mode 3: the same certified t as
     [family.delta] (N = 7, 9)."""
-    scheme, kind, (name, delta), box, resolution = family_file(str(FILE), family_data(str(FILE)))
+    scheme, kind, (name, delta, source), box, resolution = family_file(str(FILE), family_data(str(FILE)))
     assert kind == "affine" and name == "novara-romani-t" and scheme.name == "novara-romani-t-at-t0"
-    assert box == (Fr(-1, 16), Fr(1, 32)) and set(delta) == {"gamma"}
+    assert box == (Fr(-1, 16), Fr(1, 32)) and set(delta) == {"gamma"} and source == family_data(str(FILE))
     modes23 = {"gamma": {"default": "cos(2*pi*2*(j-1)/N) - cos(2*pi*3*(j-1)/N)"}}
     for N in (7, 9):
         assert scheme.weights(N).values == NR.weights(N).values
@@ -131,3 +131,47 @@ def test_certify_family_takes_a_family_file(tmp_path, capsys):
     assert "a family file gives the family and the box" in capsys.readouterr().err
     assert family_main(["--scheme", "novara-romani", "--N", "9"]) == 2
     assert "--mode and --t are required with a scheme" in capsys.readouterr().err
+
+
+def _source_content():
+    """The family certificate of the showcase file at N = 7 (its family record holds the file as ``source``)."""
+    from certify.family import family_certificate
+    scheme, _, (name, delta, source), box, _ = family_file(str(FILE), family_data(str(FILE)))
+    return json.loads(json.dumps(family_certificate(analyse_affine(scheme, delta, box, 7, name=name, source=source))))
+
+
+def test_the_checker_translates_the_source_again():
+    from certify.check import replay_family as RF
+    content = _source_content()
+    assert content["family"]["source"]["parameters"] == {"t": ["-1/16", "1/32"]}
+    got = RF.verify_family_content(content)
+    assert got.from_source and "translated from its [parameters] file" in got.line()
+
+
+def _gamma(c):
+    return c["family"]["source"]["valence"]["general"]["gamma"]
+
+
+@pytest.mark.parametrize("edit, message", [
+    (lambda c: c["family"]["source"].__setitem__("name", "other"), "family: the source file's name is not the family's"),
+    (lambda c: _gamma(c).__setitem__("default", "2*t*(cos(2*pi*2*(j-1)/N) - cos(2*pi*3*(j-1)/N))"),
+     "family: Delta is not the translation of the source file"),
+    (lambda c: c["family"]["source"]["parameters"].__setitem__("t", ["-1/16", "1/64"]),
+     "family: the box is not the source file's"),
+    (lambda c: _gamma(c).__setitem__("1", "81/256 + 1/1024"), "family: the base scheme is not the source file at t = 0"),
+    (lambda c: _gamma(c).__setitem__("default", "t*t"), "family: source: gamma[default]: 't*t' is not affine in t"),
+    (lambda c: c["family"].__setitem__("source", []), "family: source: expected an object, found list"),
+    (lambda c: c["family"]["source"].pop("parameters"), "family: source: missing 'parameters'"),
+    (lambda c: c["family"]["source"]["parameters"].__setitem__("t", ["-1/16", 2]),
+     "family: source: [parameters] t must be two rationals as strings, [\"a\", \"b\"]"),
+])
+def test_a_forged_source_is_refused(edit, message):
+    """The source file, edited (its name, Delta, box, S, affinity, shape), no longer translates to what the
+    certificate records: refused by the whole message."""
+    from certify.check import replay_family as RF
+    from certify.check.errors import CheckFailure
+    content = _source_content()
+    edit(content)
+    with pytest.raises(CheckFailure) as info:
+        RF.verify_family_content(content)
+    assert str(info.value) == message

@@ -38,6 +38,8 @@ C0 and C0 + s), compared with the recorded ``moved`` (``k3``: nu, entry, piece, 
 steps 5-6 with every moving K3 at once (:func:`_admissible` is the conjunction: an intersection of
 intervals, one interval, so a failing segment's witness and near end decide it as for one piece; a4 of one
 strict sign on a failing segment for every moving K3).  With no moving K3: one certified segment, the box.
+An affine family may record its ``source``, the [parameters] file it was translated from: translated again
+(:func:`_source`), it must give the recorded Delta and box and, at t = 0, the base certificate's scheme.
 """
 
 from fractions import Fraction
@@ -45,6 +47,7 @@ from fractions import Fraction
 from ..model.blocks import dependency_pieces, fourier_block, fourier_sums
 from ..model.canonical import content_hash
 from ..model.family import AFFINE, KINDS, ModeError, delta_definition, mode_definition
+from ..model.parametric import ParameterError, base_name, parametric_family
 from ..model.scheme import NAME_PATTERN, SchemeError, scheme_from_data
 from .decode import array, integer, mapping, rational, string
 from .envelope import read_document
@@ -65,15 +68,17 @@ MAX_RATIONAL = 200            # characters of a recorded rational t
 class FamilyCheck:
     """A family certificate that replays: scheme, weights moved, mode, N and the verified segments."""
 
-    def __init__(self, name, family, k, N, segments, folder=None, delta=None):
+    def __init__(self, name, family, k, N, segments, folder=None, delta=None, from_source=False):
         self.name, self.family, self.k, self.N, self.segments = name, family, k, N, segments
         self.folder = folder or (f"{name}-mode{k}" if family == "gamma" else f"{name}-{family}-mode{k}")
         self.delta_sha256 = None if delta is None else content_hash(delta)   # what an affine family's name stands for
+        self.from_source = from_source
 
     def line(self):
         parts = ", ".join(f"{v} [{p}, {q}]" for p, q, v in self.segments)
         if self.family == AFFINE:
-            return (f"OK family {self.folder} ({self.name} + t Delta, Delta sha256 {self.delta_sha256[:16]}) "
+            source = ", translated from its [parameters] file" if self.from_source else ""
+            return (f"OK family {self.folder} ({self.name} + t Delta, Delta sha256 {self.delta_sha256[:16]}{source}) "
                     f"N={self.N}: {parts}")
         return f"OK family {self.name} {self.family} mode k={self.k} N={self.N}: {parts}"
 
@@ -101,7 +106,8 @@ def _header(content):
     family = mapping(content["family"], "family", ("kind",))
     N = integer(content["N"], "N", 5, MAX_N)
     if family["kind"] == AFFINE:
-        _keys(family, ("kind", "name", "delta", "box", "resolution"), "family")
+        _keys(family, ("kind", "name", "delta", "box", "resolution") + (("source",) if "source" in family else ()),
+              "family")
         name = string(family["name"], "family: name", max_len=64)
         expect(NAME_PATTERN.fullmatch(name) is not None, f"family: name {name!r} is not a safe name")
         moved, k = AFFINE, name
@@ -139,12 +145,31 @@ def _schemes(content, N, k, family):
         raise CheckFailure(f"family: {exc}") from None
     expect(w0.field.M == w1.field.M, "family: S_1 leaves the field of the scheme")
     expect(real(w1) and symmetric(w1, N), "family: S_1 is not real and reflection-symmetric")
+    if family == AFFINE and "source" in content["family"]:
+        _source(content["family"], scheme)
     if family == AFFINE:       # Conditions 1-3 read A_nu and B_0 + C_0 only: unchanged, so S's for every t
         expect(fourier_sums(w0, "alpha") == fourier_sums(w1, "alpha"), "family: Delta changes A_nu (Conditions 1-3)")
         expect(fourier_sums(w0, "beta", [0])[0] + fourier_sums(w0, "gamma", [0])[0]
                == fourier_sums(w1, "beta", [0])[0] + fourier_sums(w1, "gamma", [0])[0],
                "family: Delta changes B_0 + C_0 (Condition 1)")
     return scheme, w0, w1
+
+
+def _source(family, scheme):
+    """An affine family translated from a [parameters] file (``source``, :mod:`certify.model.parametric`): the
+    file, translated again, gives exactly the recorded Delta and box, and S, the embedded base certificate's
+    scheme, is the file at t = 0 (named ``<name>-at-t0``); so the certificate is about the file itself."""
+    source = mapping(family["source"], "family: source", ("name", "parameters"))
+    expect(source["name"] == family["name"], "family: the source file's name is not the family's")
+    try:
+        base, delta, box, _ = parametric_family(source)
+    except ParameterError as exc:
+        raise CheckFailure(f"family: source: {exc}") from None
+    expect(delta == family["delta"], "family: Delta is not the translation of the source file")
+    expect([_t(x, "family: source box") for x in array(box, "family: source box", length=2)]
+           == [rational(x, "family: box") for x in family["box"]], "family: the box is not the source file's")
+    expect(scheme.data == {**base, "name": base_name(family["name"])},
+           "family: the base scheme is not the source file at t = 0")
 
 
 def _read_mode_record(content, N, k, family):
@@ -334,7 +359,7 @@ def _affine(content, scheme, w0, w1, N, name, box, resolution):
     expect(recorded == couplings, f"moved: the blocks whose couplings only move are {couplings}")
     moving = [(c, C0, s) for _, _, _, s, c, C0 in k3]
     return FamilyCheck(scheme.name, AFFINE, name, N, _moving_segments(content, box, resolution, moving), folder=name,
-                       delta=content["family"]["delta"])
+                       delta=content["family"]["delta"], from_source="source" in content["family"])
 
 
 def verify_family_content(content):

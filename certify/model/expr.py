@@ -10,7 +10,7 @@ Python code is ever evaluated)::
     atom   := integer | decimal | "N" | "j" | "t" | "pi" | "(" expr ")"
             | ("cos" | "sin" | "sqrt") "(" expr ")"
 
-The variable t is a family's parameter: a file with ``[parameters]`` (:mod:`certify.parametric`) uses it,
+The variable t is a family's parameter: a file with ``[parameters]`` (:mod:`certify.model.parametric`) uses it,
 and replaces it by rational literals before any scheme is built; evaluated anywhere else it is an
 ExpressionError ("variable t is not defined here").
 

@@ -1,5 +1,7 @@
 """A scheme file with one parameter (issue 11 item 2): ``[parameters] t = ["a", "b"]`` and weight expressions
-of the general rule that use t, affine in t; it is the affine family S + t Delta of :mod:`certify.family`.
+of the general rule that use t, affine in t; it is the affine family S + t Delta of :mod:`certify.family`
+(specification shared by the producer, :mod:`certify.family_cli`, and the checker,
+:mod:`certify.check.replay_family`, which re-translates a certificate's recorded source file).
 
     format = 1
     name = "nr-two-modes"
@@ -19,16 +21,17 @@ e, e(t) = e(0) + t (e(1) - e(0)) identically, so with S the file at t = 0 (every
 Delta = ``(e with t = (1)) - (e with t = (0))`` the scheme at t is exactly S + t Delta
 (:func:`certify.model.family.delta_definition`), whose analysis and certificate are those of the affine
 class.  Explicit valences ([valence.N]) and alpha must not use t.  Nothing here decides a result: it
-translates the file; the family certificate records S (in its base certificate) and Delta.
+translates the file; the family certificate records the file (``source``), S (in its base certificate) and
+Delta, and the checker translates the file again and compares.
 """
 
 import copy
 import re
 from fractions import Fraction
 
-from .model.expr import ExpressionError, parse
+from .expr import ExpressionError, parse
 
-__all__ = ["ParameterError", "degree", "substitute", "parametric_family"]
+__all__ = ["ParameterError", "degree", "substitute", "parametric_family", "base_name"]
 
 _T = re.compile(r"\bt\b")            # the variable t as a token (sqrt ends in t but is one word)
 _INFINITE = 2                        # any degree above 1
@@ -36,6 +39,11 @@ _INFINITE = 2                        # any degree above 1
 
 class ParameterError(ValueError):
     """A [parameters] file outside the affine class (one line)."""
+
+
+def base_name(name):
+    """The name of S, the file at t = 0: ``<name>-at-t0``."""
+    return f"{name}-at-t0"
 
 
 def degree(node):
