@@ -408,6 +408,7 @@ def test_beta_family_replays():
     got = RF.verify_family_content(_beta())
     assert got.folder == "novara-romani-beta-mode2" and got.segments == [(Fr(-10), Fr(10), "certified")]
     assert got.delta_sha256 is None                       # a mode has no Delta (kills FamilyCheck.__init__ 10, run 9c)
+    assert got.from_source is False                       # nor a source file (kills FamilyCheck.__init__ 1, run 9d)
     assert got.line() == "OK family novara-romani beta mode k=2 N=7: certified [-10, 10]"
 
 

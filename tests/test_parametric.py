@@ -26,6 +26,7 @@ NR = load_scheme("novara-romani")
     ("1", 0), ("N*j", 0), ("cos(2*pi*j/N)", 0), ("t", 1), ("-t", 1), ("2*t + 1", 1), ("t*cos(pi/N) - 3", 1),
     ("t/N", 1), ("(1 + t)/4 - t", 1), ("sqrt(2)*t", 1), ("t^1", 2), ("t*t", 2), ("t*(t - 1)", 2), ("1/t", 2),
     ("N/(1 + t)", 2), ("cos(pi*t)", 2), ("sqrt(t)", 2), ("2^t", 2), ("(t + 1)*(t - 1)", 2), ("t - t", 1),
+    ("N^2", 0), ("t*2^3", 1), ("t*N^(-1)", 1),
 ])
 def test_degree(text, d):
     assert degree(parse(text)) == d
@@ -175,3 +176,68 @@ def test_a_forged_source_is_refused(edit, message):
     with pytest.raises(CheckFailure) as info:
         RF.verify_family_content(content)
     assert str(info.value) == message
+
+
+
+def test_degree_of_an_unknown_node():
+    with pytest.raises(ParameterError) as info:
+        degree(("xyz", 1))
+    assert str(info.value) == "unknown syntax node 'xyz'"
+
+
+def _data(**changes):
+    data = family_data(str(FILE))
+    for key, value in changes.items():
+        data[key] = value
+    return data
+
+
+def _gamma_table(data):
+    return data["valence"]["general"]["gamma"]
+
+
+def test_parametric_family_messages_in_full():
+    """Every refusal of parametric_family, by its whole message (run 9d), and the optional resolution."""
+    cases = [
+        (_data(parameters={"t": ["0", "1"], "u": ["0", "1"]}),
+         '[parameters] declares exactly one parameter, t = ["a", "b"] (and optionally resolution)'),
+        (_data(parameters=[]), '[parameters] declares exactly one parameter, t = ["a", "b"] (and optionally resolution)'),
+        (_data(valence=[]), "a [parameters] file needs a [valence.general] rule that uses t"),
+        (_data(valence={"3": {}}), "a [parameters] file needs a [valence.general] rule that uses t"),
+    ]
+    data = _data()
+    data["valence"]["general"]["alpha"]["default"] = "cos(2*pi*(j-1)/N)/(4*N) + t"
+    cases.append((data, "alpha uses t: moving alpha changes A_nu, which Conditions 2-3 fix"))
+    data = _data()
+    _gamma_table(data).pop("default")
+    _gamma_table(data)["3"] = "t"
+    cases.append((data, "gamma: a general rule that uses t needs a default expression"))
+    data = _data()
+    data["valence"]["general"]["gamma"] = {"default": "0", "N-" + "0" * 30: "t*t" + " + 0" * 30}
+    cases.append((data, f"gamma[N-{'0' * 18}]: {('t*t' + ' + 0' * 30)[:60]!r} is not affine in t"))
+    data = _data()
+    data["valence"]["general"]["gamma"] = {"default": "0", "N-" + "0" * 30: "t*("}
+    cases.append((data, f"gamma[N-{'0' * 18}]: expected a number, name or '(', found end of text in 't*('"))
+    data = _data()
+    data["valence"]["general"]["gamma"] = {"default": "0"}
+    data["valence"]["general"]["beta"] = {"default": "0"}
+    cases.append((data, "no weight of the general rule uses t"))
+    for data, message in cases:
+        with pytest.raises(ParameterError) as info:
+            parametric_family(data)
+        assert str(info.value) == message
+    assert parametric_family(_data(parameters={"t": ["0", "1"], "resolution": "1/1024"}))[3] == "1/1024"
+    assert parametric_family(_data())[3] is None
+
+
+def test_a_source_box_that_is_not_rational_and_the_ok_line():
+    from certify.check import replay_family as RF
+    from certify.check.errors import CheckFailure
+    content = _source_content()
+    assert RF.verify_family_content(content).line().startswith(
+        "OK family novara-romani-t (novara-romani-t-at-t0 + t Delta, Delta sha256 505ac68f40f0c0fd, translated "
+        "from its [parameters] file) N=7: fails [-1/16, ")
+    content["family"]["source"]["parameters"]["t"] = ["a", "1/32"]
+    with pytest.raises(CheckFailure) as info:
+        RF.verify_family_content(content)
+    assert str(info.value) == "family: source box: 'a' is not a rational 'p' or 'p/q'"
