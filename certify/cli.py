@@ -357,9 +357,10 @@ def run(args):
     from .family_cli import UsageError as FamilyUsage, family_data, run_family_file
     data = family_data(args.scheme) if args.scheme != "all" else None
     if data is not None:                                              # a [family] file: certify.family
+        from .family import FamilyError
         try:
             return run_family_file(args, data)
-        except FamilyUsage as exc:
+        except (FamilyUsage, FamilyError) as exc:          # outside the family classes, or a bad file: one line
             raise UsageError(str(exc)) from None
     spec = check_available(parse_executor(args.executor, args.jobs))
     valences = parse_valences(args.N)

@@ -434,3 +434,18 @@ def test_the_producer_checks_a_mode_by_the_classification(monkeypatch, family, m
     with pytest.raises(FamilyError) as info:
         analyse(NR, 2, (0, Fr(1, 64)), 7, family=family)
     assert str(info.value) == message
+
+
+def test_a_family_file_outside_the_classes_is_a_one_line_error(tmp_path, capsys):
+    """certify --scheme FILE with a Delta that moves block 1, or too long an expression: exit 2, one line
+    (a FamilyError of the analysis is the command's error, not a traceback), nothing written."""
+    from certify.cli import main
+    for delta, message in (('"cos(2*pi*(j-1)/N)"', "block 1 moves with t (it carries 1, 1/2 and the characteristic map)"),
+                           ('"' + "(" * 250 + "1" + ")" * 250 + '"', "entries are strings")):
+        path = tmp_path / "f.toml"
+        path.write_text(f'format = 1\nname = "f"\n[family]\nbase = "novara-romani"\nt = ["0", "1/64"]\n'
+                        f'[family.delta]\ngamma = {{ default = {delta} }}\n')
+        assert main(["--scheme", str(path), "--N", "7", "--out", str(tmp_path / "out")]) == 2
+        err = capsys.readouterr().err.strip().splitlines()
+        assert len(err) == 1 and err[0].startswith("certify: error: ") and message in err[0]
+        assert not (tmp_path / "out").exists()
