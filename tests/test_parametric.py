@@ -104,6 +104,8 @@ def test_explicit_valences_and_files_without_t(tmp_path):
     path = _variant(tmp_path, "[valence.general]", '[valence.3]\nalpha = ["7/12", "-1/24", "-1/24"]\nbeta = ["79/256", "79/256", "-19/256"]\ngamma = ["85/256 + t", "-1/32", "-1/32"]\n\n[valence.general]')
     with pytest.raises(UsageError, match=r"\[valence.3\] uses t"):
         family_file(str(path), family_data(str(path)))
+    noted = _variant(tmp_path, "[valence.general]", '[valence.3]\nnotes = "t is not used here"\nalpha = ["7/12", "-1/24", "-1/24"]\nbeta = ["79/256", "79/256", "-19/256"]\ngamma = ["85/256", "-1/32", "-1/32"]\n\n[valence.general]')
+    assert family_file(str(noted), family_data(str(noted)))[1] == "affine"      # a note may say t
     text = FILE.read_text().replace("t*(cos(2*pi*2*(j-1)/N) - cos(2*pi*3*(j-1)/N))", "0")
     for old in (' + t*(cos(2*pi*2/N) - cos(2*pi*3/N))', ' + (cos(2*pi*2*(N-1)/N) - cos(2*pi*3*(N-1)/N))*t'):
         assert old in text

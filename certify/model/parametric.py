@@ -95,7 +95,8 @@ def parametric_family(data):
         raise ParameterError("a [parameters] file needs a [valence.general] rule that uses t")
     base = copy.deepcopy({k: v for k, v in data.items() if k != "parameters"})
     for key, table in valence.items():
-        if key != "general" and "t" in _T.findall(str(table)):
+        weights = [table.get(f) for f in ("alpha", "beta", "gamma")] if isinstance(table, dict) else []
+        if key != "general" and any(_T.search(x) for w in weights if isinstance(w, list) for x in w if isinstance(x, str)):
             raise ParameterError(f"[valence.{key}] uses t: only the general rule may")
     delta = {}
     for family, table in valence["general"].items():
