@@ -243,3 +243,24 @@ def test_a_source_box_that_is_not_rational_and_the_ok_line():
     with pytest.raises(CheckFailure) as info:
         RF.verify_family_content(content)
     assert str(info.value) == "family: source box: 'a' is not a rational 'p' or 'p/q'"
+
+
+@pytest.mark.parametrize("family", ["alpha", "beta", "gamma"])
+def test_t_in_any_weight_of_an_explicit_valence_is_refused(family):
+    """[valence.3] may not use t in alpha, beta or gamma (run 9e: each family is searched)."""
+    data = _data()
+    data["valence"]["3"] = {"alpha": ["7/12", "-1/24", "-1/24"], "beta": ["79/256", "79/256", "-19/256"],
+                            "gamma": ["85/256", "-1/32", "-1/32"]}
+    data["valence"]["3"][family][1] += " + t"
+    with pytest.raises(ParameterError) as info:
+        parametric_family(data)
+    assert str(info.value) == "[valence.3] uses t: only the general rule may"
+
+
+def test_a_malformed_explicit_valence_is_left_to_the_scheme_reader():
+    """A [valence.3] that is not a table does not use t: the translation goes on (the scheme reader refuses it
+    later with its own message), it does not fail on it."""
+    data = _data()
+    data["valence"]["3"] = 5
+    base, delta, _, _ = parametric_family(data)
+    assert base["valence"]["3"] == 5 and set(delta) == {"gamma"}
