@@ -1,5 +1,7 @@
 """``certify family --scheme NAME --mode K --t A..B --N LIST [--family gamma|beta]``: scheme families
-(certify.family); also ``certify --scheme FAMILY.toml --N LIST`` for a family file (:func:`family_file`).
+(certify.family); also ``certify family --scheme FAMILY.toml --N LIST`` and ``certify --scheme FAMILY.toml
+--N LIST`` for a family file (:func:`family_file`: a mode, an affine family S + t Delta with
+``[family.delta]``, or a scheme file with ``[parameters] t = [a, b]``, :mod:`certify.model.parametric`).
 
 Per valence, one line: the exact t-interval of the box on which S_t (every gamma_j plus
 t cos(2 pi k (j - 1) / N); or every beta_j plus t (cos(2 pi k (j - 1) / N) + cos(2 pi k (j - 2) / N))) stays
@@ -27,7 +29,10 @@ DESCRIPTION = ("For the family S_t of a scheme whose gammas (or betas) move alon
                "stays certified (convergence, C1, bounded-curvature spectrum): only blocks k and N - k move, in one "
                "entry of the piece K3 of (4.5), so the answer is the admissible C-interval of the Condition 4 "
                "threshold theorem.  A beta mode (beta_j + t (cos(2 pi k (j - 1) / N) + cos(2 pi k (j - 2) / N))) "
-               "moves only entries between pieces: certified for every t.")
+               "moves only entries between pieces: certified for every t.  A family file (schemes/families/*.toml) "
+               "may instead declare any direction Delta ([family.delta]) or write the weights in a parameter t "
+               "([parameters]): every block is classified exactly and the certified t is the intersection of the "
+               "intervals of the moving K3.")
 
 
 class UsageError(ValueError):
@@ -158,6 +163,8 @@ def _file_results(args, data, valences):
     if args.mode is not None or args.t is not None or args.family != "gamma":
         raise UsageError(f"{args.scheme}: a family file gives the family and the box (no --mode, --t, --family)")
     scheme, weights, k, box, resolution = family_file(args.scheme, data)
+    if args.resolution != str(DEFAULT_RESOLUTION):      # given on the command line: it overrides the file's
+        resolution = _resolution(args.resolution)
     if weights == "affine":
         from .family import analyse_affine
         name, delta, source = k

@@ -264,3 +264,14 @@ def test_a_malformed_explicit_valence_is_left_to_the_scheme_reader():
     data["valence"]["3"] = 5
     base, delta, _, _ = parametric_family(data)
     assert base["valence"]["3"] == 5 and set(delta) == {"gamma"}
+
+
+
+def test_resolution_on_the_command_line_overrides_the_file(tmp_path, capsys):
+    from certify.family_cli import family_main
+    assert family_main(["--scheme", str(FILE), "--N", "9", "--out", str(tmp_path), "--resolution", "1/1024"]) == 0
+    doc = json.loads((tmp_path / "families" / "novara-romani-t" / "N009.json").read_text())
+    assert doc["certificate"]["family"]["resolution"] == "1/1024"
+    assert family_main(["--scheme", str(FILE), "--N", "9", "--out", str(tmp_path / "b")]) == 0
+    doc = json.loads((tmp_path / "b" / "families" / "novara-romani-t" / "N009.json").read_text())
+    assert doc["certificate"]["family"]["resolution"] == "1/1048576"
