@@ -82,8 +82,7 @@ def family_data(text):
 
 def family_file(text, data):
     """(base scheme, weights moved, mode k, box, resolution) from the parsed family file ``data``
-    (:func:`family_data`) read from the path ``text``; for an affine family (a [family.delta] table, S + t Delta)
-    (base scheme, "affine", (name, delta, source: None, or a [parameters] file's data), box, resolution):
+    (:func:`family_data`) read from the path ``text``:
 
         format = 1
         name = "nr-gamma-mode2"
@@ -99,7 +98,10 @@ def family_file(text, data):
         [family.delta]
         gamma = { default = "cos(2*pi*2*(j-1)/N) - cos(2*pi*3*(j-1)/N)" }
 
-    Raises UsageError with a one-line message for anything else."""
+    which gives (base scheme, "affine", (name, Delta, None), box, resolution); a scheme file with
+    ``[parameters]`` (:func:`_parametric_file`) gives (the file at t = 0, "affine", (name, Delta, the file's
+    data, recorded as the family's source), box, resolution).  Raises UsageError with a one-line message for
+    anything else."""
     from pathlib import Path
     from .model.scheme import load_scheme
     path = Path(text)
@@ -165,11 +167,16 @@ def _file_results(args, data, valences):
     scheme, weights, k, box, resolution = family_file(args.scheme, data)
     if args.resolution != str(DEFAULT_RESOLUTION):      # given on the command line: it overrides the file's
         resolution = _resolution(args.resolution)
+    return _analyse_file(scheme, weights, k, box, valences, args.max_depth), resolution
+
+
+def _analyse_file(scheme, weights, k, box, valences, max_depth):
+    """The FamilyResult per valence of what :func:`family_file` read."""
     if weights == "affine":
         from .family import analyse_affine
         name, delta, source = k
-        return [analyse_affine(scheme, delta, box, N, args.max_depth, name, source) for N in valences], resolution
-    return [analyse(scheme, k, box, N, args.max_depth, weights) for N in valences], resolution
+        return [analyse_affine(scheme, delta, box, N, max_depth, name, source) for N in valences]
+    return [analyse(scheme, k, box, N, max_depth, weights) for N in valences]
 
 
 def run_family_file(args, data, out=None):
@@ -179,12 +186,7 @@ def run_family_file(args, data, out=None):
     from .cli import parse_valences
     out = sys.stdout if out is None else out
     scheme, weights, k, box, resolution = family_file(args.scheme, data)
-    if weights == "affine":
-        from .family import analyse_affine
-        name, delta, source = k
-        results = [analyse_affine(scheme, delta, box, N, args.max_depth, name, source) for N in parse_valences(args.N)]
-    else:
-        results = [analyse(scheme, k, box, N, args.max_depth, weights) for N in parse_valences(args.N)]
+    results = _analyse_file(scheme, weights, k, box, parse_valences(args.N), args.max_depth)
     for r in results:
         print(json.dumps(_json(r)) if args.json else r.line(), file=out)
     if len(results) > 1 and not args.json:
