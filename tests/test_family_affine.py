@@ -149,12 +149,13 @@ def test_forged_affine_records_are_refused(edit, message):
 
 
 def test_a_failing_segment_is_checked_for_every_moving_k3():
-    """A failing segment over the lower a4 end of block 3 (t = -11/1920 exactly, where a4 of block 3 vanishes):
-    refused, though block 2's a4 keeps its sign there."""
+    """A failing segment reaching into the certified t (-1/1920 is admissible) is refused at its end; one that
+    ends at the lower a4 end of block 3 (t = -11/1920 exactly, where a4 of block 3 vanishes) is refused,
+    though block 2's a4 keeps its sign there."""
     def edit(c):
         c["segments"] = [{"from": "-1/16", "to": "-1/1920", "verdict": "fails", "witness": "0"},
                          {"from": "-1/1920", "to": "1/32", "verdict": "undecided"}]
-    assert "a4 vanishes on the segment" in _forge(edit) or "admissible at its end" in _forge(edit)
+    assert _forge(edit) == "segment 0: admissible at its end -1/1920"
     def edit2(c):
         c["segments"] = [{"from": "-1/16", "to": "-11/1920", "verdict": "fails", "witness": "0"},
                          {"from": "-11/1920", "to": "1/32", "verdict": "undecided"}]
