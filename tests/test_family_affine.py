@@ -450,3 +450,26 @@ def test_a_family_file_outside_the_classes_is_a_one_line_error(tmp_path, capsys)
         err = capsys.readouterr().err.strip().splitlines()
         assert len(err) == 1 and err[0].startswith("certify: error: ") and message in err[0]
         assert not (tmp_path / "out").exists()
+
+
+from hypothesis import given, settings, strategies as st
+
+
+@settings(max_examples=12, deadline=None)
+@given(N=st.sampled_from([6, 7, 9]), t=st.fractions(min_value=Fr(-1, 50), max_value=Fr(1, 50), max_denominator=4096))
+def test_the_affine_verdict_agrees_with_ordinary_certification(N, t):
+    """For random rational t, the affine family's verdict (t in the intersection of the intervals of the moving K3,
+    Delta = mode 2 - mode 3) is the ordinary certification of S + t Delta from scratch (its own spectrum,
+    Condition 5.a and Jacobian)."""
+    r = analyse_affine(NR, MODES23, (t, t), N, name="x")
+    assert r.why == ""
+    assert certify_valence(delta_scheme(NR, MODES23, t), N).certified is (r.certified is not None)
+
+
+@settings(max_examples=6, deadline=None)
+@given(N=st.sampled_from([6, 7, 9]), a=st.fractions(min_value=Fr(-1, 20), max_value=Fr(1, 100), max_denominator=256),
+       w=st.fractions(min_value=Fr(0), max_value=Fr(1, 20), max_denominator=256))
+def test_random_boxes_of_the_affine_family_replay(N, a, w):
+    """The producer's segments of random boxes replay in the checker and cover the box."""
+    got = _replayed(analyse_affine(NR, MODES23, (a, a + w), N, name="x"))
+    assert got.segments[0][0] == a and got.segments[-1][1] == a + w
