@@ -48,7 +48,7 @@ import flint
 from .condition4 import admissible, c_interval
 from .conditions import reality_claim, symmetry_claim
 from .model.blocks import dependency_pieces, fourier_block, fourier_sums
-from .model.family import AFFINE, ModeError, delta_definition, kind_of, mode_definition
+from .model.family import AFFINE, AFFINE_BOX, PARAMETERS, ModeError, delta_definition, deltas_definition, kind_of, mode_definition
 from .model.scheme import SchemeError, scheme_from_data
 from .spectrum import charpoly
 
@@ -159,11 +159,11 @@ def show_number(v):
 
 
 class _Support:
-    """The dependency graph of two blocks together (an entry is an edge if it is nonzero in either): the
-    graph of block(t) for every t but finitely many, and a supergraph of every block(t)'s."""
+    """The dependency graph of blocks together (an entry is an edge if it is nonzero in any): the graph of
+    block(t) for every t but finitely many, and a supergraph of every block(t)'s."""
 
-    def __init__(self, b0, b1):
-        self.support = [sorted(set(b0.support[i]) | set(b1.support[i])) for i in range(b0.size())]
+    def __init__(self, b0, *others):
+        self.support = [sorted(set(b0.support[i]).union(*(b.support[i] for b in others))) for i in range(b0.size())]
 
     def size(self):
         return len(self.support)
@@ -312,18 +312,23 @@ def classify(w0, w1, N):
     """Every block of S_1 = S + Delta against S's (exact): {nu: None (it moves only entries between pieces)
     or (i, piece, s) (also, or only, the diagonal entry (i, i) = C_nu of its piece K3, by s)} for the blocks
     that move; FamilyError for a block outside the two classes (module docstring): blocks 0, 1, N - 1
-    moving, moving entries that join pieces, several entries inside pieces, or another entry inside one."""
+    moving, moving entries that join pieces, several entries inside pieces, or another entry inside one.
+    ``w1`` may be a list (S + Delta_p for each parameter p of a box): then the classes are those of all the
+    blocks together (their joint graph) and s is the tuple of the moves, 0 for a parameter that leaves C_nu."""
+    many = isinstance(w1, (list, tuple))
+    w1s = list(w1) if many else [w1]
     F, C = w0.field, fourier_sums(w0, "gamma")
     out = {}
     for nu in range(N):
-        b0, b1 = fourier_block(w0, nu), fourier_block(w1, nu)
-        diff = [(i, j) for i in range(b0.size()) for j in range(b0.size()) if b0.entry(i, j) != b1.entry(i, j)]
+        b0, b1s = fourier_block(w0, nu), [fourier_block(w, nu) for w in w1s]
+        diff = sorted({(i, j) for b1 in b1s for i in range(b0.size()) for j in range(b0.size())
+                       if b0.entry(i, j) != b1.entry(i, j)})
         if not diff:
             continue
         if nu in (0, 1, N - 1):
             raise FamilyError(f"block {nu} moves with t (it carries 1, 1/2 and the characteristic map)")
         pieces = dependency_pieces(b0)
-        if sorted(dependency_pieces(_Support(b0, b1))) != sorted(pieces):
+        if sorted(dependency_pieces(_Support(b0, *b1s))) != sorted(pieces):
             raise FamilyError(f"block {nu}: the moving entries join pieces")
         where = {i: n for n, p in enumerate(pieces) for i in p}
         inside = [(i, j) for i, j in diff if where[i] == where[j]]
@@ -332,9 +337,14 @@ def classify(w0, w1, N):
             continue
         if len(inside) != 1 or inside[0][0] != inside[0][1]:
             raise FamilyError(f"block {nu}: entries {inside[:4]} inside its pieces move, not one diagonal entry")
-        i = inside[0][0]
-        s, _, piece = _check_piece(F, nu, N, i, b0, b1, C[nu])
-        out[nu] = (i, piece, s)
+        i, moves, piece = inside[0][0], [], None
+        for b1 in b1s:
+            if b1.entry(i, i) == b0.entry(i, i):
+                moves.append(Fraction(0))
+                continue
+            s, _, piece = _check_piece(F, nu, N, i, b0, b1, C[nu])
+            moves.append(s)
+        out[nu] = (i, piece, tuple(moves) if many else moves[0])
     return out
 
 

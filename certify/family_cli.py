@@ -58,7 +58,7 @@ def parse_box(text):
     return a, b
 
 
-_FAMILY_KEYS = {"base", "weights", "mode", "t", "resolution", "delta"}
+_FAMILY_KEYS = {"base", "weights", "mode", "t", "resolution", "delta", "u", "depth"}
 _TOP_KEYS = {"format", "name", "title", "family"}
 
 
@@ -112,6 +112,10 @@ def family_file(text, data):
     if data.get("format") != 1 or not isinstance(fam, dict) or extra:
         raise UsageError(f"{path}: a family file has format = 1 and a [family] table with {sorted(_FAMILY_KEYS)}"
                          + (f" (unknown: {extra[:4]})" if extra else ""))
+    if "u" in fam:
+        return _box_file(path, data, fam)
+    if "depth" in fam:
+        raise UsageError(f"{path}: [family] depth belongs to a two-parameter family (t and u)")
     if "delta" in fam:
         if "weights" in fam or "mode" in fam:
             raise UsageError(f"{path}: [family] has either delta (S + t Delta) or weights and mode (a Fourier mode)")
@@ -137,6 +141,38 @@ def family_file(text, data):
     if "delta" in fam:
         return scheme, "affine", (data["name"], fam["delta"], None), box, resolution
     return scheme, fam.get("weights", "gamma"), fam["mode"], box, resolution
+
+
+def _box_file(path, data, fam):
+    """family_file for a two-parameter family (:mod:`certify.family_box`): [family] base, t, u, optional depth,
+    and [family.delta.t], [family.delta.u] (beta and/or gamma tables each); gives (base scheme, "affine-box",
+    (name, {"t": Delta_t, "u": Delta_u}, depth), {"t": box, "u": box}, None)."""
+    from .family_box import DEFAULT_DEPTH, MAX_DEPTH
+    from .model.family import PARAMETERS
+    from .model.scheme import NAME_PATTERN, load_scheme
+    if {"weights", "mode", "resolution"} & set(fam):
+        raise UsageError(f"{path}: a two-parameter family has base, t, u, depth and [family.delta.t], [family.delta.u]")
+    if not isinstance(data.get("name"), str) or not NAME_PATTERN.fullmatch(data["name"]):
+        raise UsageError(f"{path}: a family needs a safe name (lower-case letters, digits, - and _)")
+    delta = fam.get("delta")
+    if not isinstance(delta, dict) or sorted(delta) != sorted(PARAMETERS) or not all(
+            isinstance(d, dict) and d and not set(d) - {"beta", "gamma"} for d in delta.values()):
+        raise UsageError(f"{path}: [family.delta.t] and [family.delta.u] each move beta and/or gamma")
+    box = {}
+    for p in PARAMETERS:
+        ends = fam.get(p)
+        if not (isinstance(ends, list) and len(ends) == 2 and all(isinstance(x, str) for x in ends)):
+            raise UsageError(f"{path}: [family] {p} must be two rationals as strings, [\"a\", \"b\"]")
+        box[p] = parse_box(f"{ends[0]}..{ends[1]}")
+    depth = fam.get("depth", DEFAULT_DEPTH)
+    if type(depth) is not int or not 0 <= depth <= MAX_DEPTH:
+        raise UsageError(f"{path}: [family] depth must be an integer in 0..{MAX_DEPTH}")
+    base = fam.get("base")
+    if not isinstance(base, str) or not base:
+        raise UsageError(f"{path}: [family] base must name a scheme")
+    relative = path.parent / base
+    scheme = load_scheme(str(relative) if relative.suffix == ".toml" else base)
+    return scheme, "affine-box", (data["name"], delta, depth), box, None
 
 
 def _parametric_file(path, data):
@@ -171,7 +207,11 @@ def _file_results(args, data, valences):
 
 
 def _analyse_file(scheme, weights, k, box, valences, max_depth):
-    """The FamilyResult per valence of what :func:`family_file` read."""
+    """The FamilyResult (BoxResult for two parameters) per valence of what :func:`family_file` read."""
+    if weights == "affine-box":
+        from .family_box import analyse_box
+        name, deltas, depth = k
+        return [analyse_box(scheme, deltas, box, N, max_depth, name, depth) for N in valences]
     if weights == "affine":
         from .family import analyse_affine
         name, delta, source = k
@@ -189,7 +229,7 @@ def run_family_file(args, data, out=None):
     results = _analyse_file(scheme, weights, k, box, parse_valences(args.N), args.max_depth)
     for r in results:
         print(json.dumps(_json(r)) if args.json else r.line(), file=out)
-    if len(results) > 1 and not args.json:
+    if len(results) > 1 and not args.json and not _boxed(results):
         print(_common_line(results), file=out)
     bad = _write(results, args.out, resolution, out)
     return 1 if bad or any(r.why for r in results) else 0
@@ -235,7 +275,7 @@ def _write(results, out_dir, resolution, out):
     for r in results:
         if r.why:
             continue
-        content = family_certificate(r, resolution)
+        content = family_certificate(r, resolution) if not _boxed([r]) else _box_certificate(r)
         try:
             checked = verify_family_content(json.loads(json.dumps(content)))
         except CheckFailure as exc:                 # a producer bug: never written
@@ -247,6 +287,16 @@ def _write(results, out_dir, resolution, out):
         write_atomic_text(path, document_text(content))
         print(f"{checked.line()} [written to {path}]", file=out)
     return bad
+
+
+def _boxed(results):
+    from .family_box import BoxResult
+    return any(isinstance(r, BoxResult) for r in results)
+
+
+def _box_certificate(r):
+    from .family_box import box_certificate
+    return box_certificate(r)
 
 
 def _common_line(results):
@@ -268,6 +318,15 @@ def _common_line(results):
 
 
 def _json(r):
+    if _boxed([r]):
+        from .model.canonical import content_hash
+        out = {"N": r.N, "family": "affine-box", "name": r.name, "why": r.why, "depth": r.depth,
+               "box": {p: [str(a), str(b)] for p, (a, b) in r.box.items()}, "delta": r.deltas,
+               "delta_sha256": content_hash(r.deltas)}
+        if not r.why:
+            out["area"] = {v: str(r.area(v)) for v in ("c", "f", "u")}
+            out["sub_boxes"] = {v: sum(1 for *_, w in r.leaves if w == v) for v in ("c", "f", "u")}
+        return out
     out = {"N": r.N, "k": r.k, "family": r.family, "box": [str(r.box[0]), str(r.box[1])], "why": r.why}
     if r.family == "affine":
         from .model.canonical import content_hash
@@ -306,14 +365,20 @@ def family_main(argv, out=None):
         return 2
     for r in results:
         print(json.dumps(_json(r)) if args.json else r.line(), file=out)
-    if len(results) > 1 and not args.json:
+    if len(results) > 1 and not args.json and not _boxed(results):
         print(_common_line(results), file=out)
     if args.figure is not None:
         from .family import approx_draw_family
         from .plot import drawn
         fmt = args.figure.rsplit(".", 1)[-1].lower()
-        if drawn(lambda: approx_draw_family(results, args.figure, fmt if fmt in ("png", "svg", "pdf") else "png"),
-                 args.figure):
+        fmt = fmt if fmt in ("png", "svg", "pdf") else "png"
+        if _boxed(results):              # the partition of the box at the first valence analysed
+            from .family_box import approx_draw_box
+            done = [r for r in results if not r.why]
+            draw = (lambda: approx_draw_box(done[0], args.figure, fmt)) if done else (lambda: None)
+        else:
+            draw = lambda: approx_draw_family(results, args.figure, fmt)      # noqa: E731
+        if drawn(draw, args.figure):
             return 2
     bad = 0
     if args.out is not None:

@@ -46,7 +46,7 @@ from fractions import Fraction
 
 from ..model.blocks import dependency_pieces, fourier_block, fourier_sums
 from ..model.canonical import content_hash
-from ..model.family import AFFINE, KINDS, ModeError, delta_definition, mode_definition
+from ..model.family import AFFINE, AFFINE_BOX, KINDS, PARAMETERS, ModeError, delta_definition, deltas_definition, mode_definition
 from ..model.parametric import ParameterError, base_name, parametric_family
 from ..model.scheme import NAME_PATTERN, SchemeError, scheme_from_data
 from .decode import array, integer, mapping, rational, string
@@ -60,6 +60,8 @@ __all__ = ["SCHEMA", "FamilyCheck", "verify_family_content", "verify_family_file
 
 SCHEMA = "certify-family/1"
 KEYS = ("schema", "tool", "family", "N", "base", "moved", "segments")
+BOX_KEYS = ("schema", "tool", "family", "N", "base", "moved", "tree", "fails")     # kind affine-box
+MAX_BOX_DEPTH = 10            # levels of an affine-box quadtree (certify.family_box.MAX_DEPTH)
 VERDICTS = ("certified", "fails", "undecided")
 MAX_SEGMENTS = 16
 MAX_RATIONAL = 200            # characters of a recorded rational t
@@ -75,6 +77,11 @@ class FamilyCheck:
         self.from_source = from_source
 
     def line(self):
+        if self.family == AFFINE_BOX:
+            counts = {v: sum(1 for *_, w in self.segments if w == v) for v in ("certified", "fails", "undecided")}
+            return (f"OK family {self.folder} ({self.name} + t Delta_t + u Delta_u, Delta sha256 "
+                    f"{self.delta_sha256[:16]}) N={self.N}: {counts['certified']} certified, {counts['fails']} failing, "
+                    f"{counts['undecided']} undecided sub-boxes")
         parts = ", ".join(f"{v} [{p}, {q}]" for p, q, v in self.segments)
         if self.family == AFFINE:
             source = ", translated from its [parameters] file" if self.from_source else ""
@@ -97,7 +104,8 @@ def _t(x, what):
 def _header(content):
     """Step 0: the record's shape; returns (weights moved, k, (a, b), resolution, N); for an affine family
     (weights moved "affine") k is the family's name."""
-    _keys(content, KEYS, "content")
+    boxed = isinstance(content.get("family"), dict) and content["family"].get("kind") == AFFINE_BOX
+    _keys(content, BOX_KEYS if boxed else KEYS, "content")
     expect(content["schema"] == SCHEMA, f"unknown schema {str(content['schema'])[:60]!r} (expected {SCHEMA})")
     from .verify import MAX_N, TOOL_VERSIONS
     tool = mapping(content["tool"], "tool", ("name", "version"))
@@ -105,6 +113,8 @@ def _header(content):
            and TOOL_VERSIONS.fullmatch(tool["version"]) is not None, "tool: not a certify version this checker reads")
     family = mapping(content["family"], "family", ("kind",))
     N = integer(content["N"], "N", 5, MAX_N)
+    if boxed:
+        return _box_header(family, N)
     if family["kind"] == AFFINE:
         _keys(family, ("kind", "name", "delta", "box", "resolution") + (("source",) if "source" in family else ()),
               "family")
@@ -126,6 +136,21 @@ def _header(content):
     return moved, k, (a, b), resolution, N
 
 
+def _box_header(family, N):
+    """Step 0 of an affine-box family: (AFFINE_BOX, name, {"t": (a, b), "u": (c, d)}, depth, N)."""
+    _keys(family, ("kind", "name", "delta", "box", "depth"), "family")
+    name = string(family["name"], "family: name", max_len=64)
+    expect(NAME_PATTERN.fullmatch(name) is not None, f"family: name {name!r} is not a safe name")
+    _keys(family["box"], PARAMETERS, "family: box")
+    box = {}
+    for p in PARAMETERS:
+        ends = array(family["box"][p], f"family: box {p}", length=2)
+        a, b = _t(ends[0], f"family: box {p} (lower)"), _t(ends[1], f"family: box {p} (upper)")
+        expect(a <= b, f"family: box {p} [{a}, {b}] is empty")
+        box[p] = (a, b)
+    return AFFINE_BOX, name, box, integer(family["depth"], "family: depth", 0, MAX_BOX_DEPTH), N
+
+
 def _schemes(content, N, k, family):
     """Steps 1-2: the base certificate replays and is certified; S and S_1 (their weights at N)."""
     from .verify import real, symmetric, verify_content
@@ -136,23 +161,34 @@ def _schemes(content, N, k, family):
     except CheckFailure as exc:
         raise CheckFailure(f"base certificate: {exc}") from None
     expect(summary.get("certified") is True, f"base: {scheme.name} is not certified at N = {N}")
-    try:
-        definition = delta_definition(scheme.data, content["family"]["delta"], 1) if family == AFFINE else \
-            mode_definition(scheme.data, k, 1, family)
-        moved = scheme_from_data(definition, "the family at t = 1")
-        w0, w1 = scheme.weights(N), moved.weights(N)
-    except (ModeError, SchemeError) as exc:
-        raise CheckFailure(f"family: {exc}") from None
-    expect(w0.field.M == w1.field.M, "family: S_1 leaves the field of the scheme")
-    expect(real(w1) and symmetric(w1, N), "family: S_1 is not real and reflection-symmetric")
+    w0 = scheme.weights(N)
+    w1s = [_moved_weights(scheme, content["family"], family, k, N, p) for p in
+           (PARAMETERS if family == AFFINE_BOX else [None])]
+    for w1 in w1s:
+        expect(w0.field.M == w1.field.M, "family: S_1 leaves the field of the scheme")
+        expect(real(w1) and symmetric(w1, N), "family: S_1 is not real and reflection-symmetric")
     if family == AFFINE and "source" in content["family"]:
         _source(content["family"], scheme)
-    if family == AFFINE:       # Conditions 1-3 read A_nu and B_0 + C_0 only: unchanged, so S's for every t
+    for w1 in w1s if family in (AFFINE, AFFINE_BOX) else []:   # Conditions 1-3 read A_nu and B_0 + C_0 only
         expect(fourier_sums(w0, "alpha") == fourier_sums(w1, "alpha"), "family: Delta changes A_nu (Conditions 1-3)")
         expect(fourier_sums(w0, "beta", [0])[0] + fourier_sums(w0, "gamma", [0])[0]
                == fourier_sums(w1, "beta", [0])[0] + fourier_sums(w1, "gamma", [0])[0],
                "family: Delta changes B_0 + C_0 (Condition 1)")
-    return scheme, w0, w1
+    return scheme, w0, (w1s if family == AFFINE_BOX else w1s[0])
+
+
+def _moved_weights(scheme, record, family, k, N, p):
+    """The weights at N of S_1: S plus the mode, or Delta (at t = 1), or Delta_p (at p = 1, the other 0)."""
+    try:
+        if family == AFFINE_BOX:
+            definition = deltas_definition(scheme.data, record["delta"], {q: int(q == p) for q in PARAMETERS})
+        elif family == AFFINE:
+            definition = delta_definition(scheme.data, record["delta"], 1)
+        else:
+            definition = mode_definition(scheme.data, k, 1, family)
+        return scheme_from_data(definition, "the family at t = 1").weights(N)
+    except (ModeError, SchemeError) as exc:
+        raise CheckFailure(f"family: {exc}") from None
 
 
 def _source(family, scheme):
@@ -258,8 +294,12 @@ def _convex(conds, c):
 
 def _admissible(conds, moving, t):
     """Every moving piece (c, C0, s) admissible at t: every Routh-Hurwitz condition > 0 at (c, C0 + s t)."""
-    return all(_sign(_value(P, c, C0 + s * t), f"condition {name} at t = {t}") > 0
-               for c, C0, s in moving for name, P in conds.items())
+    return all(_ok(conds, c, C0 + s * t, f"t = {t}") for c, C0, s in moving)
+
+
+def _ok(conds, c, C, where):
+    """(c, C) admissible: every Routh-Hurwitz condition > 0 there (each sign decided, else CheckFailure)."""
+    return all(_sign(_value(P, c, C), f"condition {name} at {where}") > 0 for name, P in conds.items())
 
 
 def _segments(content, box, resolution, conds, moving):
@@ -295,10 +335,10 @@ def _segments(content, box, resolution, conds, moving):
 
 
 class _Support:
-    """The dependency graph of two blocks together: an edge where either has an exactly nonzero entry."""
+    """The dependency graph of blocks together: an edge where any has an exactly nonzero entry."""
 
-    def __init__(self, b0, b1):
-        self.support = [sorted(set(b0.support[i]) | set(b1.support[i])) for i in range(b0.size())]
+    def __init__(self, b0, *others):
+        self.support = [sorted(set(b0.support[i]).union(*(b.support[i] for b in others))) for i in range(b0.size())]
 
     def size(self):
         return len(self.support)
@@ -309,16 +349,20 @@ def _classify(w0, w1, N):
     N - 1; its moving entries leave the pieces of S's block those of both blocks' graph together (so every
     block(t) has S's pieces); inside the pieces at most the diagonal entry (i, i) of a piece of four indices
     moves, by a rational s, and that piece is the quartic of (4.5) at C0 and C0 + s (:func:`_piece`).
-    Returns (k3 = [(nu, i, piece, s, c, C0)], couplings = [nu]) in the order of nu."""
+    Returns (k3 = [(nu, i, piece, s, c, C0)], couplings = [nu]) in the order of nu.  ``w1`` may be a list (an
+    affine-box family: S + Delta_p per parameter): the joint graph of all the blocks, and s the tuple of the
+    moves of the entry (0 for a parameter that leaves it)."""
+    many = isinstance(w1, list)
+    w1s = w1 if many else [w1]
     k3, couplings = [], []
     for nu in range(N):
-        b0, b1 = fourier_block(w0, nu), fourier_block(w1, nu)
-        moving = [(r, q) for r in range(43) for q in range(43) if b1.entry(r, q) != b0.entry(r, q)]
+        b0, b1s = fourier_block(w0, nu), [fourier_block(w, nu) for w in w1s]
+        moving = sorted({(r, q) for b1 in b1s for r in range(43) for q in range(43) if b1.entry(r, q) != b0.entry(r, q)})
         if not moving:
             continue
         expect(nu not in (0, 1, N - 1), f"block {nu} moves with t")
         pieces = dependency_pieces(b0)
-        expect(sorted(dependency_pieces(_Support(b0, b1))) == sorted(pieces), f"block {nu}: the moving entries join pieces")
+        expect(sorted(dependency_pieces(_Support(b0, *b1s))) == sorted(pieces), f"block {nu}: the moving entries join pieces")
         where = {i: n for n, p in enumerate(pieces) for i in p}
         inside = [(r, q) for r, q in moving if where[r] == where[q]]
         if not inside:
@@ -328,10 +372,14 @@ def _classify(w0, w1, N):
         i = inside[0][0]
         piece = sorted(pieces[where[i]])
         expect(len(piece) == 4, f"block {nu}: the moving entry ({i}, {i}) lies in a piece of {len(piece)} indices")
-        s = b1.entry(i, i) - b0.entry(i, i)
-        expect(s.is_rational(), f"block {nu}: the entry ({i}, {i}) moves by an irrational amount")
-        c, C0 = _piece(w0, w1, N, nu, i, piece)
-        k3.append((nu, i, piece, s.to_fraction(), c, C0))
+        moves = []
+        for w, b1 in zip(w1s, b1s):
+            s = b1.entry(i, i) - b0.entry(i, i)
+            expect(s.is_rational(), f"block {nu}: the entry ({i}, {i}) moves by an irrational amount")
+            if not s.is_zero():
+                c, C0 = _piece(w0, w, N, nu, i, piece)
+            moves.append(s.to_fraction())
+        k3.append((nu, i, piece, tuple(moves) if many else moves[0], c, C0))
     return k3, couplings
 
 
@@ -362,10 +410,90 @@ def _affine(content, scheme, w0, w1, N, name, box, resolution):
                        delta=content["family"]["delta"], from_source="source" in content["family"])
 
 
+def _read_box_k3(x, what):
+    """A recorded moving K3 of an affine-box family: (nu, entry, piece, (s_t, s_u)), validated."""
+    _keys(x, ("nu", "entry", "piece", "s"), what)
+    piece = [integer(v, f"{what} piece index {n}", 0, 42) for n, v in enumerate(array(x["piece"], f"{what} piece", length=4))]
+    moves = tuple(_t(v, f"{what} s") for v in array(x["s"], f"{what} s", length=len(PARAMETERS)))
+    return integer(x["nu"], f"{what} nu", 0, 1 << 20), integer(x["entry"], f"{what} entry", 0, 42), piece, moves
+
+
+def _box(content, scheme, w0, w1s, N, name, box, depth):
+    """Steps 3-6 of an affine-box family (:mod:`certify.family_box`): the recorded moving blocks are the
+    classified ones (joint graph of S, S + Delta_t, S + Delta_u); then the recorded quadtree is followed and
+    every leaf's verdict proven at the sub-box's four corners, exactly (:func:`_box_leaf`)."""
+    moved = content["moved"]
+    _keys(moved, ("k3", "couplings"), "moved")
+    k3, couplings = _classify(w0, w1s, N)
+    recorded = [_read_box_k3(x, f"moved: k3[{n}]") for n, x in enumerate(array(moved["k3"], "moved: k3", max_len=N))]
+    expect(recorded == [(nu, i, piece, s) for nu, i, piece, s, _, _ in k3],
+           "moved: the recorded moving K3 are not the blocks' (nu, entry, piece, s)")
+    recorded = [integer(nu, f"moved: couplings[{n}]", 0, N - 1)
+                for n, nu in enumerate(array(moved["couplings"], "moved: couplings", max_len=N))]
+    expect(recorded == couplings, f"moved: the blocks whose couplings only move are {couplings}")
+    moving = [(c, C0, s) for _, _, _, s, c, C0 in k3]
+    conds, moving = _conditions(moving) if moving else (None, [])
+    leaves = _box_tree(content, box, depth, conds, moving)
+    return FamilyCheck(scheme.name, AFFINE_BOX, name, N, leaves, folder=name, delta=content["family"]["delta"])
+
+
+MAX_BOX_TREE = 1 << 22        # characters of a recorded quadtree (a full tree of depth 10 has about 1.4e6)
+
+
+def _box_tree(content, box, depth, conds, moving):
+    """Follow the recorded preorder quadtree of the box; returns the leaves (t0, t1, u0, u1, verdict)."""
+    tree = string(content["tree"], "tree", max_len=MAX_BOX_TREE, alphabet="1cfu")
+    fails = array(content["fails"], "fails", max_len=MAX_BOX_TREE)
+    pos, used, leaves = 0, 0, []
+    stack = [(box["t"][0], box["t"][1], box["u"][0], box["u"][1], 0)]
+    while stack:
+        expect(pos < len(tree), "tree: the quadtree string ends early")
+        t0, t1, u0, u1, d = stack.pop()
+        symbol, pos = tree[pos], pos + 1
+        if symbol == "1":
+            expect(d < depth, f"tree: deeper than the recorded depth {depth}")
+            tm, um = (t0 + t1) / 2, (u0 + u1) / 2
+            stack.extend((*ch, d + 1) for ch in reversed([(t0, tm, u0, um), (tm, t1, u0, um), (t0, tm, um, u1), (tm, t1, um, u1)]))
+            continue
+        failing = None
+        if symbol == "f":
+            expect(used < len(fails), "fails: fewer entries than failing leaves")
+            failing = integer(fails[used], f"fails[{used}]", 0, len(moving) - 1)
+            used += 1
+        _box_leaf(symbol, failing, (t0, t1, u0, u1), d, depth, conds, moving)
+        leaves.append((t0, t1, u0, u1, {"c": "certified", "f": "fails", "u": "undecided"}[symbol]))
+    expect(pos == len(tree), "tree: the quadtree string continues after its root is complete")
+    expect(used == len(fails), "fails: more entries than failing leaves")
+    return leaves
+
+
+def _box_leaf(symbol, failing, sub, d, depth, conds, moving):
+    """A leaf's verdict at the corners of its sub-box: 'c' every moving K3 admissible at the four corners;
+    'f' the recorded K3 not admissible at any, C - C0 of one strict sign and a4 of one strict sign at them;
+    'u' only at the depth cap."""
+    t0, t1, u0, u1 = sub
+    corners = ((t0, u0), (t1, u0), (t0, u1), (t1, u1))
+    where = f"tree: sub-box [{t0}, {t1}] x [{u0}, {u1}]"
+    if symbol == "c":
+        expect(all(_ok(conds, c, C0 + st * t + su * u, f"({t}, {u})") for t, u in corners for c, C0, (st, su) in moving),
+               f"{where}: not admissible at a corner")
+    elif symbol == "f":
+        c, C0, (st, su) = moving[failing]
+        moves = [st * t + su * u for t, u in corners]
+        expect(not any(_ok(conds, c, C0 + m, where) for m in moves), f"{where}: admissible at a corner")
+        expect(all(m > 0 for m in moves) or all(m < 0 for m in moves), f"{where}: the corners lie on both sides")
+        signs = {_sign(_value(conds["a4"], c, C0 + m), f"{where}: a4") for m in moves}
+        expect(signs in ({1}, {-1}), f"{where}: a4 vanishes on the sub-box (a root lambda = 1/4)")
+    else:
+        expect(d == depth, f"{where}: undecided above the depth cap {depth}")
+
+
 def verify_family_content(content):
     """Replay a family certificate's content; returns a :class:`FamilyCheck` or raises CheckFailure."""
     family, k, box, resolution, N = _header(content)
     scheme, w0, w1 = _schemes(content, N, k, family)
+    if family == AFFINE_BOX:
+        return _box(content, scheme, w0, w1, N, k, box, resolution)
     if family == AFFINE:
         return _affine(content, scheme, w0, w1, N, k, box, resolution)
     moving = _mode_blocks(content, w0, w1, N, k, family)

@@ -19,10 +19,13 @@ cases Delta = the mode.
 import copy
 from fractions import Fraction
 
-__all__ = ["KINDS", "AFFINE", "ModeError", "mode_definition", "delta_definition", "kind_of"]
+__all__ = ["KINDS", "AFFINE", "AFFINE_BOX", "PARAMETERS", "ModeError", "mode_definition", "delta_definition",
+           "deltas_definition", "kind_of"]
 
 KINDS = {"gamma": "gamma-mode", "beta": "beta-mode"}
 AFFINE = "affine"                 # the kind of a family S + t Delta with Delta declared (delta_definition)
+AFFINE_BOX = "affine-box"         # S + t Delta_t + u Delta_u on a box of (t, u) (deltas_definition)
+PARAMETERS = ("t", "u")           # the parameters of an affine-box family, in this order
 MAX_DELTA_ENTRIES = 64            # entries of Delta per family of weights (a default and index overrides)
 MAX_DELTA_TEXT = 400              # characters of one expression of Delta
 _TERMS = {"gamma": "cos(2*pi*{k}*(J-1)/N)", "beta": "(cos(2*pi*{k}*(J-1)/N) + cos(2*pi*{k}*(J-2)/N))"}
@@ -91,4 +94,16 @@ def delta_definition(data, delta, t):
         term = f"({t.numerator}/{t.denominator})"
         general[family] = {key: f"({old.get(key, old['default'])}) + {term}*({table.get(key, table['default'])})"
                            for key in sorted(set(old) | set(table))}
+    return data
+
+
+def deltas_definition(data, deltas, point):
+    """The definition of S + t Delta_t + u Delta_u at ``point`` = {"t": t, "u": u}, for ``deltas`` =
+    {"t": Delta_t, "u": Delta_u} (each as :func:`delta_definition` reads it): Delta_t added first, then
+    Delta_u, each expression of the result parsed as a whole by the scheme reader."""
+    if not isinstance(deltas, dict) or sorted(deltas) != sorted(PARAMETERS) or not isinstance(point, dict) \
+            or sorted(point) != sorted(PARAMETERS):
+        raise ModeError(f"deltas and the point give exactly the parameters {list(PARAMETERS)}")
+    for name in PARAMETERS:
+        data = delta_definition(data, deltas[name], point[name])
     return data
