@@ -189,3 +189,60 @@ def test_json_of_a_box_family(capsys):
     row = json.loads(capsys.readouterr().out)
     assert row["family"] == "affine-box" and row["depth"] == 6 and set(row["area"]) == {"c", "f", "u"}
     assert sum(Fr(x) for x in row["area"].values()) == 1
+
+
+@pytest.mark.parametrize("edit, message", [
+    (lambda c: c["moved"]["k3"].__setitem__(0, []), 'moved: k3[0]: expected an object, found list'),
+    (lambda c: c["moved"]["k3"][0].__setitem__("x", 1), "moved: k3[0]: unknown field(s) ['x']"),
+    (lambda c: c["moved"]["k3"][0].__setitem__("piece", [2, 4, 5, 43]), 'moved: k3[0] piece index 3: 43 is outside 0..42'),
+    (lambda c: c["moved"]["k3"][0].__setitem__("piece", [-1, 4, 5, 6]), 'moved: k3[0] piece index 0: -1 is outside 0..42'),
+    (lambda c: c["moved"]["k3"][0].__setitem__("piece", [2, 4, 5]), 'moved: k3[0] piece: 3 entries, 4 required'),
+    (lambda c: c["moved"]["k3"][0].__setitem__("piece", "x"), 'moved: k3[0] piece: expected a list, found str'),
+    (lambda c: c["moved"]["k3"][0].__setitem__("s", ["x", "0"]), "moved: k3[0] s: 'x' is not a rational 'p' or 'p/q'"),
+    (lambda c: c["moved"]["k3"][0].__setitem__("nu", (1 << 20) + 1), 'moved: k3[0] nu: 1048577 is outside 0..1048576'),
+    (lambda c: c["moved"]["k3"][0].__setitem__("nu", -1), 'moved: k3[0] nu: -1 is outside 0..1048576'),
+    (lambda c: c["moved"]["k3"][0].__setitem__("nu", 1 << 20), "moved: the recorded moving K3 are not the blocks' (nu, entry, piece, s)"),
+    (lambda c: c["moved"]["k3"][0].__setitem__("entry", 43), 'moved: k3[0] entry: 43 is outside 0..42'),
+    (lambda c: c.__setitem__("tree", "c" * ((1 << 22) + 1)), 'tree: a string of 4194305 characters exceeds the limit 4194304'),
+    (lambda c: c.__setitem__("tree", 5), 'tree: expected a string, found int'),
+    (lambda c: c.__setitem__("tree", c["tree"].replace("c", "x", 1)), "tree: the symbol 'x' (position 8) is not one of '1cfu'"),
+    (lambda c: c.__setitem__("fails", "x"), 'fails: expected a list, found str'),
+    (lambda c: c.__setitem__("fails", [0] * ((1 << 22) + 1)), 'fails: 4194305 entries exceed the limit 4194304'),
+    (lambda c: c.__setitem__("tree", c["tree"][:-1]), 'tree: the quadtree string ends early'),
+    (lambda c: c.__setitem__("tree", c["tree"] + "c"), 'tree: the quadtree string continues after its root is complete'),
+    (lambda c: c["fails"].append(0), 'fails: more entries than failing leaves'),
+    (lambda c: c["fails"].pop(), 'fails: fewer entries than failing leaves'),
+    (lambda c: c["family"].__setitem__("depth", 4), 'tree: deeper than the recorded depth 4'),
+    (lambda c: c["family"].__setitem__("name", "Bad"), "family: name 'Bad' is not a safe name"),
+    (lambda c: c["family"]["box"].__setitem__("t", "x"), 'family: box t: expected a list, found str'),
+    (lambda c: c["family"]["box"].__setitem__("v", ["0", "1"]), "family: box: unknown field(s) ['v']"),
+    (lambda c: c["family"]["box"].__setitem__("t", ["x", "1"]), "family: box t (lower): 'x' is not a rational 'p' or 'p/q'"),
+])
+def test_box_records_refused_by_whole_message(edit, message):
+    """Each datum of an affine-box record, malformed, refused by its whole one-line message (run 9f)."""
+    content = _content()
+    edit(content)
+    with pytest.raises(CheckFailure) as info:
+        RF.verify_family_content(content)
+    assert str(info.value) == message
+
+
+def _forged_root(box, failing, depth=0):
+    """A box certificate whose tree is one failing leaf, the root, recorded as failing by K3 ``failing``."""
+    r = analyse_box(NR, DELTAS, box, 9, name="box", depth=depth)
+    content = json.loads(json.dumps(box_certificate(r)))
+    content.update(tree="f", fails=[failing])
+    return content
+
+
+def test_a_failing_leaf_on_both_sides_or_on_the_a4_line_is_refused():
+    """A root leaf recorded as failing by block 2 whose corners lie beyond both ends (t = -1/5 and 1/5, C_2 below
+    and above its interval): refused, both sides.  A root leaf failing by block 3 whose lower edge is its exact a4
+    end u = 11/1920 (a root lambda = 1/4, certified there): refused, a4 vanishes (N = 9)."""
+    for box, failing, message in (
+            ({"t": ("-1/5", "1/5"), "u": ("0", "0")}, 0, "tree: sub-box [-1/5, 1/5] x [0, 0]: the corners lie on both sides"),
+            ({"t": ("0", "0"), "u": ("11/1920", "1/16")}, 1,
+             "tree: sub-box [0, 0] x [11/1920, 1/16]: a4 vanishes on the sub-box (a root lambda = 1/4)")):
+        with pytest.raises(CheckFailure) as info:
+            RF.verify_family_content(_forged_root(box, failing))
+        assert str(info.value) == message
