@@ -246,3 +246,25 @@ def test_a_failing_leaf_on_both_sides_or_on_the_a4_line_is_refused():
         with pytest.raises(CheckFailure) as info:
             RF.verify_family_content(_forged_root(box, failing))
         assert str(info.value) == message
+
+
+@pytest.mark.parametrize("edit, message", [
+    (lambda c: c.__setitem__("moved", []), "moved: expected an object, found list"),
+    (lambda c: c["moved"].__setitem__("x", 1), "moved: unknown field(s) ['x']"),
+    (lambda c: c["moved"].pop("couplings"), "moved: missing 'couplings'"),
+    (lambda c: c["moved"].__setitem__("k3", "x"), "moved: k3: expected a list, found str"),
+    (lambda c: c["moved"].__setitem__("k3", c["moved"]["k3"] * 3), "moved: k3: 12 entries exceed the limit 9"),
+    (lambda c: c["moved"].__setitem__("couplings", "x"), "moved: couplings: expected a list, found str"),
+    (lambda c: c["moved"].__setitem__("couplings", ["2"]), "moved: couplings[0]: expected an integer, found str"),
+    (lambda c: c["moved"].__setitem__("couplings", [9]), "moved: couplings[0]: 9 is outside 0..8"),
+    (lambda c: c["moved"].__setitem__("couplings", [-1]), "moved: couplings[0]: -1 is outside 0..8"),
+    (lambda c: c["moved"].__setitem__("couplings", [0]), "moved: the blocks whose couplings only move are []"),
+    (lambda c: c["moved"].__setitem__("couplings", list(range(10))), "moved: couplings: 10 entries exceed the limit 9"),
+])
+def test_box_moved_records_refused_by_whole_message(edit, message):
+    """The ``moved`` record of an affine-box certificate, malformed, refused by its whole message (run 9f)."""
+    content = _content()
+    edit(content)
+    with pytest.raises(CheckFailure) as info:
+        RF.verify_family_content(content)
+    assert str(info.value) == message
