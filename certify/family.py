@@ -374,6 +374,16 @@ def _intersect(parts):
     return a, b, a_closed, b_closed
 
 
+def check_direction(scheme, w0, w1, label):
+    """S_1 = S + ``label`` (weights w1 against S's w0) is in S's field, real, reflection-symmetric and has S's
+    Conditions 1-3 (:func:`_table3_unchanged`); FamilyError naming ``label`` otherwise."""
+    if w0.field.M != w1.field.M:
+        raise FamilyError(f"{label} needs Q(zeta_{w1.field.M}), the scheme Q(zeta_{w0.field.M})")
+    if not (symmetry_claim(w1).result and reality_claim(w1).result):
+        raise FamilyError(f"S + {label} is not real and reflection-symmetric like {scheme.name}'s rules")
+    _table3_unchanged(w0, w1)
+
+
 def _table3_unchanged(w0, w1):
     """Conditions 1-3 of Table 3 read A_nu (every nu) and B_0 + C_0 only (certify.conditions.table3): the
     same for S and S_1, hence (affine in t) for every S_t."""
@@ -404,11 +414,7 @@ def analyse_affine(scheme, delta, box, N, max_depth=10, name="family", source=No
         out.why = f"{scheme.name} itself is not certified at N = {N}: {base.reason}"
         return out
     w0, w1 = scheme.weights(N), delta_scheme(scheme, delta, 1).weights(N)
-    if w0.field.M != w1.field.M:
-        raise FamilyError(f"Delta needs Q(zeta_{w1.field.M}), the scheme Q(zeta_{w0.field.M})")
-    if not (symmetry_claim(w1).result and reality_claim(w1).result):
-        raise FamilyError(f"S + Delta is not real and reflection-symmetric like {scheme.name}'s rules")
-    _table3_unchanged(w0, w1)
+    check_direction(scheme, w0, w1, "Delta")
     out.base = base.content
     moving = classify(w0, w1, N)
     F, C = w0.field, fourier_sums(w0, "gamma")

@@ -27,8 +27,7 @@ from dataclasses import dataclass, field as dc_field
 from fractions import Fraction
 
 from .condition4 import admissible, conditions_cC
-from .conditions import reality_claim, symmetry_claim
-from .family import FamilyError, _table3_unchanged, classify, show_number
+from .family import FamilyError, check_direction, classify, show_number
 from .model.blocks import fourier_sums
 from .model.family import AFFINE_BOX, PARAMETERS, ModeError, deltas_definition
 from .model.scheme import SchemeError, scheme_from_data
@@ -100,11 +99,7 @@ def analyse_box(scheme, deltas, box, N, max_depth=10, name="family", depth=DEFAU
     w1s = [_scheme_at(scheme, deltas, {q: int(q == p) for q in PARAMETERS}, f"{scheme.name} + Delta_{p}").weights(N)
            for p in PARAMETERS]
     for p, w1 in zip(PARAMETERS, w1s):
-        if w0.field.M != w1.field.M:
-            raise FamilyError(f"Delta_{p} needs Q(zeta_{w1.field.M}), the scheme Q(zeta_{w0.field.M})")
-        if not (symmetry_claim(w1).result and reality_claim(w1).result):
-            raise FamilyError(f"S + Delta_{p} is not real and reflection-symmetric like {scheme.name}'s rules")
-        _table3_unchanged(w0, w1)
+        check_direction(scheme, w0, w1, f"Delta_{p}")
     out.base = base.content
     moving = classify(w0, w1s, N)
     F, C = w0.field, fourier_sums(w0, "gamma")

@@ -396,18 +396,25 @@ def _affine(content, scheme, w0, w1, N, name, box, resolution):
     (:func:`_classify`); S_t is then S except for the moving K3, so the segments are replayed with every
     moving K3 at once (the admissible t are an intersection of intervals, one interval: a failing segment's
     witness and end decide it as for one piece); without a moving K3, one certified segment, the box."""
+    moving = _recorded_moves(content, w0, w1, N, _read_k3)
+    return FamilyCheck(scheme.name, AFFINE, name, N, _moving_segments(content, box, resolution, moving), folder=name,
+                       delta=content["family"]["delta"], from_source="source" in content["family"])
+
+
+def _recorded_moves(content, w0, w1, N, read_k3):
+    """Step 3 of an affine family (one S_1, or a list for a box): the recorded ``moved`` (``k3`` read by
+    ``read_k3``, ``couplings``) must be exactly the classification of every block (:func:`_classify`);
+    returns the moving K3 as (c, C0, s)."""
     moved = content["moved"]
     _keys(moved, ("k3", "couplings"), "moved")
     k3, couplings = _classify(w0, w1, N)
-    recorded = [_read_k3(x, f"moved: k3[{n}]") for n, x in enumerate(array(moved["k3"], "moved: k3", max_len=N))]
+    recorded = [read_k3(x, f"moved: k3[{n}]") for n, x in enumerate(array(moved["k3"], "moved: k3", max_len=N))]
     expect(recorded == [(nu, i, piece, s) for nu, i, piece, s, _, _ in k3],
            "moved: the recorded moving K3 are not the blocks' (nu, entry, piece, s)")
     recorded = [integer(nu, f"moved: couplings[{n}]", 0, N - 1)
                 for n, nu in enumerate(array(moved["couplings"], "moved: couplings", max_len=N))]
     expect(recorded == couplings, f"moved: the blocks whose couplings only move are {couplings}")
-    moving = [(c, C0, s) for _, _, _, s, c, C0 in k3]
-    return FamilyCheck(scheme.name, AFFINE, name, N, _moving_segments(content, box, resolution, moving), folder=name,
-                       delta=content["family"]["delta"], from_source="source" in content["family"])
+    return [(c, C0, s) for _, _, _, s, c, C0 in k3]
 
 
 def _read_box_k3(x, what):
@@ -422,16 +429,7 @@ def _box(content, scheme, w0, w1s, N, name, box, depth):
     """Steps 3-6 of an affine-box family (:mod:`certify.family_box`): the recorded moving blocks are the
     classified ones (joint graph of S, S + Delta_t, S + Delta_u); then the recorded quadtree is followed and
     every leaf's verdict proven at the sub-box's four corners, exactly (:func:`_box_leaf`)."""
-    moved = content["moved"]
-    _keys(moved, ("k3", "couplings"), "moved")
-    k3, couplings = _classify(w0, w1s, N)
-    recorded = [_read_box_k3(x, f"moved: k3[{n}]") for n, x in enumerate(array(moved["k3"], "moved: k3", max_len=N))]
-    expect(recorded == [(nu, i, piece, s) for nu, i, piece, s, _, _ in k3],
-           "moved: the recorded moving K3 are not the blocks' (nu, entry, piece, s)")
-    recorded = [integer(nu, f"moved: couplings[{n}]", 0, N - 1)
-                for n, nu in enumerate(array(moved["couplings"], "moved: couplings", max_len=N))]
-    expect(recorded == couplings, f"moved: the blocks whose couplings only move are {couplings}")
-    moving = [(c, C0, s) for _, _, _, s, c, C0 in k3]
+    moving = _recorded_moves(content, w0, w1s, N, _read_box_k3)
     conds, moving = _conditions(moving) if moving else (None, [])
     leaves = _box_tree(content, box, depth, conds, moving)
     return FamilyCheck(scheme.name, AFFINE_BOX, name, N, leaves, folder=name, delta=content["family"]["delta"])
