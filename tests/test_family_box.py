@@ -217,6 +217,10 @@ def test_json_of_a_box_family(capsys):
     (lambda c: c["family"]["box"].__setitem__("t", "x"), 'family: box t: expected a list, found str'),
     (lambda c: c["family"]["box"].__setitem__("v", ["0", "1"]), "family: box: unknown field(s) ['v']"),
     (lambda c: c["family"]["box"].__setitem__("t", ["x", "1"]), "family: box t (lower): 'x' is not a rational 'p' or 'p/q'"),
+    (lambda c: c["family"]["box"].__setitem__("t", ["0", "x"]), "family: box t (upper): 'x' is not a rational 'p' or 'p/q'"),
+    (lambda c: c["family"]["box"].__setitem__("t", ["0", "1", "2"]), "family: box t: 3 entries, 2 required"),
+    (lambda c: c["family"].__setitem__("name", 7), "family: name: expected a string, found int"),
+    (lambda c: c["family"].__setitem__("name", "a" * 65), "family: name: a string of 65 characters exceeds the limit 64"),
 ])
 def test_box_records_refused_by_whole_message(edit, message):
     """Each datum of an affine-box record, malformed, refused by its whole one-line message (run 9f)."""
