@@ -473,3 +473,31 @@ def test_random_boxes_of_the_affine_family_replay(N, a, w):
     """The producer's segments of random boxes replay in the checker and cover the box."""
     got = _replayed(analyse_affine(NR, MODES23, (a, a + w), N, name="x"))
     assert got.segments[0][0] == a and got.segments[-1][1] == a + w
+
+
+class _FakeBlock:
+    """A 43 x 43 block given by its nonzero entries {(i, j): value} (what `_classify` reads of a block)."""
+
+    def __init__(self, entries):
+        self.entries = dict(entries)
+        self.support = [sorted(j for (r, j) in self.entries if r == i) for i in range(43)]
+
+    def entry(self, i, j):
+        return self.entries.get((i, j), 0)
+
+    def size(self):
+        return 43
+
+
+def test_a_direction_that_reverses_a_coupling_is_refused(monkeypatch):
+    """S's block 2 has the coupling 0 -> 1 between the pieces {0} and {1}; S_1 (t = 1) cancels it exactly
+    and adds 1 -> 0.  S_1's graph alone has S's pieces, but every block(t) with t != 0, 1 has both edges,
+    which join {0} and {1}: refused, because the joint graph of S and S_1 is the one read (run 9g)."""
+    diagonal = {(i, i): Fr(1, 16) for i in range(43)}
+    blocks = {"S": _FakeBlock({**diagonal, (0, 1): Fr(1, 8)}), "S1": _FakeBlock({**diagonal, (1, 0): Fr(1, 8)})}
+    monkeypatch.setattr(RF, "fourier_block", lambda w, nu: blocks[w] if nu == 2 else blocks["S"])
+    with pytest.raises(CheckFailure) as info:
+        RF._classify("S", "S1", 5)
+    assert str(info.value) == "block 2: the moving entries join pieces"
+    blocks["S1"] = _FakeBlock({**diagonal, (0, 1): Fr(1, 4)})           # the coupling only scaled: accepted
+    assert RF._classify("S", "S1", 5) == ([], [2])
