@@ -33,8 +33,11 @@ Condition 4 (which "certified" does not need) moves at nu = k, N - k.
 (beta) :func:`classify` finds only entries between pieces moving, so no eigenvalue depends on t and S_t is
 certified for every t.  (affine) :func:`analyse_affine`: S_t = S + t Delta for a declared Delta of beta
 and gamma; every block is classified (:func:`classify`: unchanged, couplings only, or also its K3's C_nu by
-s_nu != 0), blocks 0, 1, N - 1 must not move and A_nu, B_0 + C_0 (Conditions 1-3) must not change; S_t is
-certified exactly on the intersection of the gamma theorem's intervals of the moving K3.  The family
+s_nu != 0), blocks 1, N - 1 must not move (1/2, its eigenvector, the characteristic map), block 0 may if
+every row of S_1's block 0 still sums to 1 (then so does every S_t's: the constant vector stays the
+eigenvector of 1, whose piece, like the pieces of 1/4, lies outside K3; K3 of block 0 is the quartic at
+c = 1), and A_nu, B_0 + C_0 (Conditions 1-3) must not change; S_t is certified exactly on the intersection
+of the gamma theorem's intervals of the moving K3 (at c = cos(2 pi nu/N), nu = 0 included).  The family
 certificate (:func:`family_certificate`, schema ``certify-family/1``) is replayed by
 :mod:`certify.check.replay_family`.  Not yet: Delta of alpha, several parameters, general parameter
 boxes (docs/families.md).
@@ -311,8 +314,8 @@ def delta_scheme(scheme, delta, t):
 def classify(w0, w1, N):
     """Every block of S_1 = S + Delta against S's (exact): {nu: None (it moves only entries between pieces)
     or (i, piece, s) (also, or only, the diagonal entry (i, i) = C_nu of its piece K3, by s)} for the blocks
-    that move; FamilyError for a block outside the two classes (module docstring): blocks 0, 1, N - 1
-    moving, moving entries that join pieces, several entries inside pieces, or another entry inside one.
+    that move; FamilyError for a block outside the two classes (module docstring): blocks 1, N - 1
+    moving, block 0 moving with a row of S_1's not summing to 1, moving entries that join pieces, several entries inside pieces, or another entry inside one.
     ``w1`` may be a list (S + Delta_p for each parameter p of a box): then the classes are those of all the
     blocks together (their joint graph) and s is the tuple of the moves, 0 for a parameter that leaves C_nu."""
     many = isinstance(w1, (list, tuple))
@@ -325,8 +328,10 @@ def classify(w0, w1, N):
                        if b0.entry(i, j) != b1.entry(i, j)})
         if not diff:
             continue
-        if nu in (0, 1, N - 1):
-            raise FamilyError(f"block {nu} moves with t (it carries 1, 1/2 and the characteristic map)")
+        if nu in (1, N - 1):
+            raise FamilyError(f"block {nu} moves with t (it carries 1/2 and the characteristic map)")
+        if nu == 0 and any(b1.rows_not_summing_to_one() for b1 in b1s):
+            raise FamilyError("block 0 moves so that a row does not sum to 1 (the constant eigenvector of 1)")
         pieces = dependency_pieces(b0)
         if sorted(dependency_pieces(_Support(b0, *b1s))) != sorted(pieces):
             raise FamilyError(f"block {nu}: the moving entries join pieces")

@@ -24,5 +24,7 @@ ls -l "$OUT"
      --figure "$OUT/family-novara-romani-mode2.png" > /dev/null
 "$PY" -m certify.cli family --scheme schemes/families/novara-romani-t.toml --N 5..20 \
      --figure "$OUT/family-novara-romani-t.png" > /dev/null
+"$PY" -m certify.cli family --scheme schemes/families/novara-romani-transfer.toml --N 5..20 \
+     --figure "$OUT/family-novara-romani-transfer.png" > /dev/null
 "$PY" -m certify.cli family --scheme schemes/families/novara-romani-modes2-3-box.toml --N 9 \
      --figure "$OUT/family-novara-romani-modes2-3-box.png" > /dev/null

@@ -14,8 +14,9 @@ from certify.api import certify_valence
 from certify.check import replay_family as RF
 from certify.check.errors import CheckFailure
 from certify.check.verify import verify_paths
-from certify.family import FamilyError, analyse, analyse_affine, delta_scheme, family_certificate, segments
+from certify.family import FamilyError, analyse, analyse_affine, classify, delta_scheme, family_certificate, segments
 from certify.family_cli import UsageError, family_data, family_file
+from certify.model.blocks import fourier_block
 from certify.model.family import ModeError, delta_definition, mode_definition
 from certify.model.canonical import content_hash
 from certify.model.scheme import load_scheme, scheme_from_data
@@ -247,12 +248,12 @@ def test_a_zero_delta_of_alpha_is_accepted_by_the_checker():
 
 
 class _Block:
-    """A made-up 43x43 block {(i, j): value} (diagonal 1/8 unless given); indices 0..3 in a cycle (one piece
-    of four) where ``cycle``."""
+    """A made-up 43x43 block {(i, j): value} whose rows sum to 1 unless ``entries`` change that (diagonal 1
+    unless given, 0 on a cycle); indices 0..3 in a cycle (one piece of four) where ``cycle``."""
 
     def __init__(self, entries, cycle=False):
         ring = {(0, 1): Fr(1), (1, 2): Fr(1), (2, 3): Fr(1), (3, 0): Fr(1)} if cycle else {}
-        self.entries = {(i, i): Fr(1, 8) for i in range(43)} | ring | entries
+        self.entries = {(i, i): Fr(int(not (cycle and i < 4))) for i in range(43)} | ring | entries
         self.support = [sorted(j for (r, j), v in self.entries.items() if r == i and v != 0) for i in range(43)]
 
     def entry(self, i, j):
@@ -261,9 +262,12 @@ class _Block:
     def size(self):
         return 43
 
+    def rows_not_summing_to_one(self):
+        return [i for i in range(43) if sum(v for (r, _), v in self.entries.items() if r == i) != 1]
+
 
 @pytest.mark.parametrize("nu, moved, cycle, message", [
-    (0, {(5, 6): Fr(1)}, False, "block 0 moves with t"),
+    (0, {(5, 6): Fr(1)}, False, "block 0: a row of S_1's does not sum to 1"),
     (1, {(5, 6): Fr(1)}, False, "block 1 moves with t"),
     (6, {(5, 6): Fr(1)}, False, "block 6 moves with t"),
     (3, {(0, 1): Fr(2)}, True, "block 3: entries inside its pieces move"),
@@ -272,8 +276,8 @@ class _Block:
     (3, {(5, 6): Fr(1), (6, 5): Fr(1)}, False, "block 3: the moving entries join pieces"),
 ])
 def test_classify_on_made_up_blocks(monkeypatch, nu, moved, cycle, message):
-    """The checker's classification: blocks 0, 1, N - 1 may not move (N = 7); inside a piece only one diagonal
-    entry, of a piece of four; the moving entries keep the pieces."""
+    """The checker's classification: blocks 1, N - 1 may not move (N = 7), block 0 only with rows summing to 1;
+    inside a piece only one diagonal entry, of a piece of four; the moving entries keep the pieces."""
     monkeypatch.setattr(RF, "fourier_block", lambda w, v: _Block(moved if (w == "w1" and v == nu) else {}, cycle))
     with pytest.raises(CheckFailure) as info:
         RF._classify("w0", "w1", 7)
@@ -281,6 +285,8 @@ def test_classify_on_made_up_blocks(monkeypatch, nu, moved, cycle, message):
 
 
 def test_classify_couplings_on_made_up_blocks(monkeypatch):
+    monkeypatch.setattr(RF, "fourier_block", lambda w, v: _Block({(5, 6): Fr(1), (5, 7): Fr(-1)} if (w == "w1" and v == 0) else {}))
+    assert RF._classify("w0", "w1", 7) == ([], [0])                 # block 0 moves, its rows still sum to 1
     monkeypatch.setattr(RF, "fourier_block", lambda w, v: _Block({(5, 6): Fr(1)} if (w == "w1" and v in (2, 4)) else {}))
     assert RF._classify("w0", "w1", 7) == ([], [2, 4])
     monkeypatch.setattr(RF, "fourier_block", lambda w, v: _Block({}))
@@ -441,7 +447,7 @@ def test_a_family_file_outside_the_classes_is_a_one_line_error(tmp_path, capsys)
     """certify --scheme FILE with a Delta that moves block 1, or too long an expression: exit 2, one line
     (a FamilyError of the analysis is the command's error, not a traceback), nothing written."""
     from certify.cli import main
-    for delta, message in (('"cos(2*pi*(j-1)/N)"', "block 1 moves with t (it carries 1, 1/2 and the characteristic map)"),
+    for delta, message in (('"cos(2*pi*(j-1)/N)"', "block 1 moves with t (it carries 1/2 and the characteristic map)"),
                            ('"' + "(" * 250 + "1" + ")" * 250 + '"', "entries are strings")):
         path = tmp_path / "f.toml"
         path.write_text(f'format = 1\nname = "f"\n[family]\nbase = "novara-romani"\nt = ["0", "1/64"]\n'
@@ -475,29 +481,74 @@ def test_random_boxes_of_the_affine_family_replay(N, a, w):
     assert got.segments[0][0] == a and got.segments[-1][1] == a + w
 
 
-class _FakeBlock:
-    """A 43 x 43 block given by its nonzero entries {(i, j): value} (what `_classify` reads of a block)."""
-
-    def __init__(self, entries):
-        self.entries = dict(entries)
-        self.support = [sorted(j for (r, j) in self.entries if r == i) for i in range(43)]
-
-    def entry(self, i, j):
-        return self.entries.get((i, j), 0)
-
-    def size(self):
-        return 43
-
-
 def test_a_direction_that_reverses_a_coupling_is_refused(monkeypatch):
     """S's block 2 has the coupling 0 -> 1 between the pieces {0} and {1}; S_1 (t = 1) cancels it exactly
     and adds 1 -> 0.  S_1's graph alone has S's pieces, but every block(t) with t != 0, 1 has both edges,
     which join {0} and {1}: refused, because the joint graph of S and S_1 is the one read (run 9g)."""
-    diagonal = {(i, i): Fr(1, 16) for i in range(43)}
-    blocks = {"S": _FakeBlock({**diagonal, (0, 1): Fr(1, 8)}), "S1": _FakeBlock({**diagonal, (1, 0): Fr(1, 8)})}
+    blocks = {"S": _Block({(0, 1): Fr(1, 8)}), "S1": _Block({(1, 0): Fr(1, 8)})}
     monkeypatch.setattr(RF, "fourier_block", lambda w, nu: blocks[w] if nu == 2 else blocks["S"])
     with pytest.raises(CheckFailure) as info:
         RF._classify("S", "S1", 5)
     assert str(info.value) == "block 2: the moving entries join pieces"
-    blocks["S1"] = _FakeBlock({**diagonal, (0, 1): Fr(1, 4)})           # the coupling only scaled: accepted
+    blocks["S1"] = _Block({(0, 1): Fr(1, 4)})                        # the coupling only scaled: accepted
     assert RF._classify("S", "S1", 5) == ([], [2])
+
+
+# ---------------------------------------------------------------- block 0: weight moved from the gammas to the betas
+
+TRANSFER = {"beta": {"default": "1"}, "gamma": {"default": "-1"}}
+
+
+def _quartic_4_5(z, c, C):
+    """p(z) of (4.5), written out here from the paper: z^4 - C z^3 + g z^2 + h z + 2^-16."""
+    g = Fr(-3, 2 ** 10) * (3 * c - 11)
+    h = (128 * C - 80 + 18 * c - 2 * c * c) / Fr(2 ** 15)
+    return z ** 4 - C * z ** 3 + g * z ** 2 + h * z + Fr(1, 2 ** 16)
+
+
+def test_the_transfer_moves_only_block_0_and_keeps_its_rows():
+    """beta_j + t, gamma_j - t (every j) keeps B_0 + C_0 and moves block 0 only: its K3 entry C_0 by -N t and
+    the coupling (2, 1) by N t, so each row of S-hat_0 still sums to 1."""
+    for N in (5, 8):
+        w0, w1 = NR.weights(N), delta_scheme(NR, TRANSFER, 1).weights(N)
+        assert classify(w0, w1, N) == {0: (2, [2, 4, 5, 6], Fr(-N))}
+        b0, b1 = fourier_block(w0, 0), fourier_block(w1, 0)
+        assert b1.rows_not_summing_to_one() == [] and b0.rows_not_summing_to_one() == []
+        moved = {(i, j) for i in range(43) for j in range(43) if b0.entry(i, j) != b1.entry(i, j)}
+        assert moved == {(2, 1), (2, 2)}
+    broken = fourier_block(delta_scheme(NR, {"gamma": {"default": "-1"}}, 1).weights(5), 0)
+    assert broken.rows_not_summing_to_one() == [2]                      # B_0 + C_0 changed: row 2 of S-hat_0
+
+
+@pytest.mark.parametrize("N", [5, 6, 8, 13, 20])
+def test_the_transfer_interval_is_known_exactly(N):
+    """Novara-Romani's C_0 = 63/256 (gammas 81/256, -9/256, -9/256) moves to 63/256 - N t.  At c = 1 the
+    admissible C of K3 are (-77/192, 107/320]: the quartic (4.5) has the root -1/4 at C = -77/192 (an a0 end,
+    open) and 1/4 at C = 107/320 (an a4 end, closed), checked here on the paper's formula; so the certified t
+    are [-113/(1280 N), 497/(768 N)), and the checker replays it."""
+    assert _quartic_4_5(Fr(-1, 4), 1, Fr(-77, 192)) == 0 and _quartic_4_5(Fr(1, 4), 1, Fr(107, 320)) == 0
+    r = analyse_affine(NR, TRANSFER, (-1, 1), N, name="transfer")
+    assert r.certified == (Fr(-113, 1280 * N), Fr(497, 768 * N), True, False)
+    assert Fr(63, 256) - N * r.certified[0] == Fr(107, 320) and Fr(63, 256) - N * r.certified[1] == Fr(-77, 192)
+    got = _replayed(r)
+    assert [v for _, _, v in got.segments][::2] == ["fails", "certified", "fails"]
+
+
+@pytest.mark.parametrize("t, certified", [(Fr(-113, 6400), True), (Fr(1, 16), True), (Fr(-1, 50), False),
+                                          (Fr(497, 3840), False)])
+def test_transfer_points_as_ordinary_schemes(t, certified):
+    """N = 5: the closed a4 end, an inner point; below the a4 end and the open a0 end are not certified, by
+    bounded_curvature_spectrum with C1 holding, each as an ordinary scheme from scratch."""
+    res = certify_valence(delta_scheme(NR, TRANSFER, t), 5)
+    assert res.certified is certified
+    if not certified:
+        claims = {c["name"]: c["result"] for c in res.content["claims"]}
+        assert claims["bounded_curvature_spectrum"] is False and claims["c1_spectrum"] is True
+
+
+def test_a_transfer_certificate_without_block_0_is_refused():
+    content = json.loads(json.dumps(family_certificate(analyse_affine(NR, TRANSFER, (-1, 1), 6, name="transfer"))))
+    content["moved"]["k3"] = []
+    with pytest.raises(CheckFailure) as info:
+        RF.verify_family_content(content)
+    assert str(info.value).startswith("moved: the recorded moving K3 are not")

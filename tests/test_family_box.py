@@ -272,3 +272,26 @@ def test_box_moved_records_refused_by_whole_message(edit, message):
     with pytest.raises(CheckFailure) as info:
         RF.verify_family_content(content)
     assert str(info.value) == message
+
+
+def test_a_box_moving_block_0_and_block_3():
+    """t moves weight between the gammas and the betas (block 0's K3: C_0 - N t, certified exactly for t in
+    [-113/(1280 N), 497/(768 N))), u moves mode 3 (C_3): at N = 7 every certified leaf lies in the product of
+    the exact intervals, every failing leaf outside it, and the checker replays the partition."""
+    deltas = {"t": {"beta": {"default": "1"}, "gamma": {"default": "-1"}}, "u": DELTAS["u"]}
+    box = {"t": ("-1/32", "1/8"), "u": ("-1/16", "1/16")}
+    r = analyse_box(NR, deltas, box, 7, name="box0", depth=4)
+    assert [(m["nu"], m["s"]) for m in r.moved["k3"]] == [(0, [Fr(-7), 0]), (3, [0, Fr(7, 2)]), (4, [0, Fr(7, 2)])]
+    from certify.model.blocks import fourier_sums
+    w = NR.weights(7)
+    C3, c3 = fourier_sums(w, "gamma")[3], w.field.cos_turns(Fr(3, 7))
+    in_t = lambda t: Fr(-113, 1280 * 7) <= t < Fr(497, 768 * 7)                      # noqa: E731
+    in_u = lambda u: admissible(c3, C3 + Fr(7, 2) * u)                                 # noqa: E731
+    for t0, t1, u0, u1, v in r.leaves:
+        if v == "c":
+            assert in_t(t0) and in_t(t1) and in_u(u0) and in_u(u1)
+        if v == "f":
+            assert not (in_t(t0) or in_t(t1)) or not (in_u(u0) or in_u(u1))
+    assert {v for *_, v in r.leaves} == {"c", "f", "u"}
+    got = RF.verify_family_content(json.loads(json.dumps(box_certificate(r))))
+    assert [(a, b, c, d) for a, b, c, d, _ in got.segments] == [(a, b, c, d) for a, b, c, d, _ in r.leaves]

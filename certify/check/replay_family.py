@@ -32,8 +32,9 @@ box as one certified segment):
 
 An ``affine`` family (S + t Delta, Delta recorded as t-free expressions of beta and gamma,
 :func:`certify.model.family.delta_definition`): steps 1-2, and A_nu (every nu) and B_0 + C_0 of S_1 are S's
-(Conditions 1-3 read nothing else); step 3 is :func:`_classify` for every block (none of 0, 1, N - 1 moves;
-the moving entries keep the pieces; inside pieces only the diagonal entry of a K3, which is the quartic at
+(Conditions 1-3 read nothing else); step 3 is :func:`_classify` for every block (neither 1 nor N - 1 moves;
+block 0 may, if the rows of S_1's sum to 1 like S's, so that for every t the constant vector is the
+eigenvector of 1 (convergence; its eigenvalues 1 and 1/4 lie outside K3 and stay); the moving entries keep the pieces; inside pieces only the diagonal entry of a K3, which is the quartic at
 C0 and C0 + s), compared with the recorded ``moved`` (``k3``: nu, entry, piece, s; ``couplings``: nu);
 steps 5-6 with every moving K3 at once (:func:`_admissible` is the conjunction: an intersection of
 intervals, one interval, so a failing segment's witness and near end decide it as for one piece; a4 of one
@@ -164,12 +165,11 @@ def _schemes(content, N, k, family):
     w0 = scheme.weights(N)
     w1s = [_moved_weights(scheme, content["family"], family, k, N, p) for p in
            (PARAMETERS if family == AFFINE_BOX else [None])]
-    for w1 in w1s:
-        expect(w0.field.M == w1.field.M, "family: S_1 leaves the field of the scheme")
-        expect(real(w1) and symmetric(w1, N), "family: S_1 is not real and reflection-symmetric")
     if family == AFFINE and "source" in content["family"]:
         _source(content["family"], scheme)
-    for w1 in w1s if family in (AFFINE, AFFINE_BOX) else []:   # Conditions 1-3 read A_nu and B_0 + C_0 only
+    for w1 in w1s:                              # (every kind: Conditions 1-3 read A_nu and B_0 + C_0 only)
+        expect(w0.field.M == w1.field.M, "family: S_1 leaves the field of the scheme")
+        expect(real(w1) and symmetric(w1, N), "family: S_1 is not real and reflection-symmetric")
         expect(fourier_sums(w0, "alpha") == fourier_sums(w1, "alpha"), "family: Delta changes A_nu (Conditions 1-3)")
         expect(fourier_sums(w0, "beta", [0])[0] + fourier_sums(w0, "gamma", [0])[0]
                == fourier_sums(w1, "beta", [0])[0] + fourier_sums(w1, "gamma", [0])[0],
@@ -345,8 +345,9 @@ class _Support:
 
 
 def _classify(w0, w1, N):
-    """Step 3 of an affine family: every block of S_1 against S's, exactly.  A block that moves is not 0, 1 or
-    N - 1; its moving entries leave the pieces of S's block those of both blocks' graph together (so every
+    """Step 3 of an affine family: every block of S_1 against S's, exactly.  A block that moves is not 1 or
+    N - 1 (they carry 1/2 and the characteristic map), nor 0 unless every row of S_1's block 0 sums to 1
+    (so does every block_0(t), affine in t: the constant eigenvector of 1); its moving entries leave the pieces of S's block those of both blocks' graph together (so every
     block(t) has S's pieces); inside the pieces at most the diagonal entry (i, i) of a piece of four indices
     moves, by a rational s, and that piece is the quartic of (4.5) at C0 and C0 + s (:func:`_piece`).
     Returns (k3 = [(nu, i, piece, s, c, C0)], couplings = [nu]) in the order of nu.  ``w1`` may be a list (an
@@ -360,7 +361,8 @@ def _classify(w0, w1, N):
         moving = sorted({(r, q) for b1 in b1s for r in range(43) for q in range(43) if b1.entry(r, q) != b0.entry(r, q)})
         if not moving:
             continue
-        expect(nu not in (0, 1, N - 1), f"block {nu} moves with t")
+        expect(nu not in (1, N - 1), f"block {nu} moves with t")
+        expect(nu != 0 or not any(b1.rows_not_summing_to_one() for b1 in b1s), "block 0: a row of S_1's does not sum to 1")
         pieces = dependency_pieces(b0)
         expect(sorted(dependency_pieces(_Support(b0, *b1s))) == sorted(pieces), f"block {nu}: the moving entries join pieces")
         where = {i: n for n, p in enumerate(pieces) for i in p}

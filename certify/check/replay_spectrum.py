@@ -907,8 +907,7 @@ def _convergence(r, items, structure):
     """(result, eigenvalues 1 as [nu, m], rows of S-hat_0 not summing to 1)."""
     one = [[nu, m] for nu, key, kind, obj, m in items if _exact_is(kind, obj, ONE)]
     lt1 = [_lt(kind, obj, ONE, "convergence") for nu, key, kind, obj, m in items if not _exact_is(kind, obj, ONE)]
-    zero, unit = r.F.zero.poly, r.F.one.poly                 # reduced forms: their sum is reduced
-    bad_rows = [i for i, row in enumerate(r.block(0).rows) if sum((x.poly for x in row), zero) != unit]
+    bad_rows = r.block(0).rows_not_summing_to_one()
     conv = (False if one != [[0, 1]] or False in lt1 or bad_rows else
             "inconclusive" if None in lt1 or not structure else True)
     return conv, one, bad_rows

@@ -77,6 +77,13 @@ class Block:
     def size(self):
         return len(self.rows)
 
+    def rows_not_summing_to_one(self):
+        """The rows i whose entries do not sum to 1 exactly (for S-hat_0: the constant vector is the
+        eigenvector of 1 iff there are none; Section 5.2).  The entries' reduced polynomials are added (a sum
+        of reduced elements is reduced) and compared with the polynomial 1."""
+        zero, unit = self.field.zero.poly, self.field.one.poly
+        return [i for i, row in enumerate(self.rows) if sum((x.poly for x in row), zero) != unit]
+
     def submatrix(self, indices):
         return [[self.rows[i][j] for j in indices] for i in indices]
 
