@@ -203,3 +203,18 @@ def test_a_fourier_mode_of_the_gammas_moves_only_its_blocks(N, k):
         b0, b1 = fourier_block(w0, nu), fourier_block(w1, nu)
         same = all(b0.entry(i, j) == b1.entry(i, j) for i in range(43) for j in range(43))
         assert same == (nu not in (k, N - k)), nu
+
+
+def test_rows_not_summing_to_one():
+    """S-hat_0 1 = 1 for every shipped scheme (Section 5.2: the constant eigenvector of 1); block 1 (entries
+    with the factors omega^k) has rows that do not sum to 1; moving gamma alone (B_0 + C_0 changed) breaks
+    row 2 of S-hat_0, the face rule's row."""
+    from certify.model.family import delta_definition
+    for name in ("novara-romani", "deng-ma", "li-ma-bao"):
+        S = load_scheme(name)
+        for N in (5, 7):
+            assert fourier_block(S.weights(N), 0).rows_not_summing_to_one() == []
+            assert fourier_block(S.weights(N), 1).rows_not_summing_to_one() != []
+    S = load_scheme("novara-romani")
+    moved = scheme_from_data(delta_definition(S.data, {"gamma": {"default": "1/64"}}, 1), "x")
+    assert fourier_block(moved.weights(5), 0).rows_not_summing_to_one() == [2]

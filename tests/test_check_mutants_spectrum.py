@@ -698,7 +698,8 @@ def test_derived_block_value_str_and_jordan_copy_are_checked_by_name():
 
 
 def _unit_row_replay(F, rows):
-    return SimpleNamespace(F=F, N=5, block=lambda nu: SimpleNamespace(rows=[[F(q) for q in row] for row in rows]))
+    from certify.model.blocks import Block
+    return SimpleNamespace(F=F, N=5, block=lambda nu: Block(5, nu, F, tuple(tuple(F(q) for q in row) for row in rows)))
 
 
 def _straddling_one():
