@@ -552,3 +552,27 @@ def test_a_transfer_certificate_without_block_0_is_refused():
     with pytest.raises(CheckFailure) as info:
         RF.verify_family_content(content)
     assert str(info.value).startswith("moved: the recorded moving K3 are not")
+
+
+_coeff = st.fractions(min_value=-3, max_value=3, max_denominator=9)
+
+
+@settings(max_examples=8, deadline=None)
+@given(name=st.sampled_from(["novara-romani", "deng-ma", "li-ma-bao"]), N=st.integers(5, 8), c=_coeff,
+       gs=st.lists(_coeff, min_size=3, max_size=3), bs=st.lists(_coeff, min_size=3, max_size=3))
+def test_every_direction_without_a_nu_1_part_is_in_the_classes(name, N, c, gs, bs):
+    """Conditions 1-3 fix A_nu for every nu (alpha cannot move) and B_0 + C_0; a symmetric Delta of beta and
+    gamma with no nu = 1 part (a transfer c between them and modes k = 2..4) moves, in every block, only the
+    entries (2, 1) (a coupling, B_nu) and (2, 2) (K3's C_nu), so it is in the classes (blocks 0, 2..N-2)."""
+    S = load_scheme(name)
+    modes = [k for k in (2, 3, 4) if k % N not in (1, N - 1)]          # k = 4 at N = 5 is the mode nu = 1
+    gamma = " + ".join([f"-({c})"] + [f"({g})*cos(2*pi*{k}*(j-1)/N)" for k, g in zip(modes, gs)])
+    beta = " + ".join([f"({c})"] + [f"({b})*(cos(2*pi*{k}*(j-1)/N) + cos(2*pi*{k}*(j-2)/N))" for k, b in zip(modes, bs)])
+    w0, w1 = S.weights(N), delta_scheme(S, {"beta": {"default": beta}, "gamma": {"default": gamma}}, 1).weights(N)
+    moving = classify(w0, w1, N)
+    assert not {1, N - 1} & set(moving)
+    for nu in moving:
+        b0, b1 = fourier_block(w0, nu), fourier_block(w1, nu)
+        assert {(i, j) for i in range(43) for j in range(43) if b0.entry(i, j) != b1.entry(i, j)} <= {(2, 1), (2, 2)}
+    with pytest.raises(FamilyError, match="^block 1 moves with t"):
+        classify(w0, delta_scheme(S, {"gamma": {"default": "cos(2*pi*(j-1)/N)"}}, 1).weights(N), N)
