@@ -53,6 +53,7 @@ class BoxResult:
     tree: str = ""
     fails: list = None
     leaves: list = dc_field(default=None, repr=False)
+    source: dict = dc_field(default=None, repr=False)   # the [parameters] file S and the Deltas come from
 
     def area(self, verdict):
         """The fraction of the box's area with that verdict (exact)."""
@@ -80,12 +81,13 @@ def _scheme_at(scheme, deltas, point, what):
         raise FamilyError(f"{scheme.name}: {exc}") from None
 
 
-def analyse_box(scheme, deltas, box, N, max_depth=10, name="family", depth=DEFAULT_DEPTH):
+def analyse_box(scheme, deltas, box, N, max_depth=10, name="family", depth=DEFAULT_DEPTH, source=None):
     """The :class:`BoxResult` at valence N of S + t Delta_t + u Delta_u on ``box`` = {"t": (a, b), "u": (c, d)}
-    (module docstring)."""
+    (module docstring).  ``source``: the two-parameter [parameters] file S and the Deltas were translated
+    from (:func:`certify.model.parametric.parametric_box`), recorded in the certificate."""
     from .api import certify_valence
     box = {p: (Fraction(box[p][0]), Fraction(box[p][1])) for p in PARAMETERS}
-    out = BoxResult(N, name, box, depth, deltas=deltas)
+    out = BoxResult(N, name, box, depth, deltas=deltas, source=source)
     if not 0 <= depth <= MAX_DEPTH:
         raise FamilyError(f"depth {depth}: use 0..{MAX_DEPTH}")
     if N in scheme.explicit_valences() or not scheme.defines(N):
@@ -173,7 +175,8 @@ def box_certificate(r):
     return {
         "schema": SCHEMA, "tool": {"name": "certify", "version": __version__},
         "family": {"kind": AFFINE_BOX, "name": r.name, "delta": r.deltas,
-                   "box": {p: [str(r.box[p][0]), str(r.box[p][1])] for p in PARAMETERS}, "depth": r.depth},
+                   "box": {p: [str(r.box[p][0]), str(r.box[p][1])] for p in PARAMETERS}, "depth": r.depth,
+                   **({"source": r.source} if r.source is not None else {})},
         "N": r.N, "base": r.base,
         "moved": {"k3": [{**m, "s": [str(x) for x in m["s"]]} for m in r.moved["k3"]], "couplings": r.moved["couplings"]},
         "tree": r.tree, "fails": r.fails,

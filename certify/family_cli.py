@@ -146,7 +146,7 @@ def family_file(text, data):
 def _box_file(path, data, fam):
     """family_file for a two-parameter family (:mod:`certify.family_box`): [family] base, t, u, optional depth,
     and [family.delta.t], [family.delta.u] (beta and/or gamma tables each); gives (base scheme, "affine-box",
-    (name, {"t": Delta_t, "u": Delta_u}, depth), {"t": box, "u": box}, None)."""
+    (name, {"t": Delta_t, "u": Delta_u}, depth, None), {"t": box, "u": box}, None)."""
     from .family_box import DEFAULT_DEPTH, MAX_DEPTH
     from .model.family import PARAMETERS
     from .model.scheme import NAME_PATTERN, load_scheme
@@ -172,28 +172,41 @@ def _box_file(path, data, fam):
         raise UsageError(f"{path}: [family] base must name a scheme")
     relative = path.parent / base
     scheme = load_scheme(str(relative) if relative.suffix == ".toml" else base)
-    return scheme, "affine-box", (data["name"], delta, depth), box, None
+    return scheme, "affine-box", (data["name"], delta, depth, None), box, None
 
 
 def _parametric_file(path, data):
     """family_file for a [parameters] file (:mod:`certify.model.parametric`): the scheme at t = 0 (named
-    ``<name>-at-t0``), "affine", (name, Delta, the file's data: recorded as the family's source), box, resolution."""
+    ``<name>-at-t0``), "affine", (name, Delta, the file's data: recorded as the family's source), box,
+    resolution; with t and u, "affine-box", (name, {"t": Delta_t, "u": Delta_u}, depth, the file's data),
+    {"t": box, "u": box}, None."""
+    from .family_box import DEFAULT_DEPTH, MAX_DEPTH
     from .model.scheme import NAME_PATTERN, SchemeError, scheme_from_data
-    from .model.parametric import ParameterError, base_name, parametric_family
+    from .model.parametric import ParameterError, base_name, parametric_box, parametric_family
     if "family" in data:
         raise UsageError(f"{path}: a file has [parameters] or [family], not both")
     name = data.get("name")
     if not isinstance(name, str) or not NAME_PATTERN.fullmatch(name) or len(name) > 56:
         raise UsageError(f"{path}: a [parameters] file needs a safe name of at most 56 characters")
+    two = isinstance(data.get("parameters"), dict) and "u" in data["parameters"]
     try:
-        base, delta, t, resolution = parametric_family(data)
-        box = parse_box(f"{t[0]}..{t[1]}")
+        if two:
+            base, deltas, ends, depth = parametric_box(data)
+            box = {p: parse_box(f"{a}..{b}") for p, (a, b) in ends.items()}
+        else:
+            base, delta, t, resolution = parametric_family(data)
+            box = parse_box(f"{t[0]}..{t[1]}")
         scheme = scheme_from_data({**base, "name": base_name(name)}, f"{path} at t = 0")
     except ParameterError as exc:
         raise UsageError(f"{path}: {exc}") from None
     except SchemeError as exc:
         raise UsageError(str(exc)) from None
-    return scheme, "affine", (name, delta, data), box, _resolution(resolution or str(DEFAULT_RESOLUTION))
+    if not two:
+        return scheme, "affine", (name, delta, data), box, _resolution(resolution or str(DEFAULT_RESOLUTION))
+    depth = DEFAULT_DEPTH if depth is None else depth
+    if type(depth) is not int or not 0 <= depth <= MAX_DEPTH:
+        raise UsageError(f"{path}: [parameters] depth must be an integer in 0..{MAX_DEPTH}")
+    return scheme, "affine-box", (name, deltas, depth, data), box, None
 
 
 def _file_results(args, data, valences):
@@ -210,8 +223,8 @@ def _analyse_file(scheme, weights, k, box, valences, max_depth):
     """The FamilyResult (BoxResult for two parameters) per valence of what :func:`family_file` read."""
     if weights == "affine-box":
         from .family_box import analyse_box
-        name, deltas, depth = k
-        return [analyse_box(scheme, deltas, box, N, max_depth, name, depth) for N in valences]
+        name, deltas, depth, source = k
+        return [analyse_box(scheme, deltas, box, N, max_depth, name, depth, source) for N in valences]
     if weights == "affine":
         from .family import analyse_affine
         name, delta, source = k

@@ -2,6 +2,7 @@
 S + t Delta, and the showcase file, which certifies exactly the t of the same family written with
 [family.delta]; files outside the affine class are refused with one line."""
 
+import copy
 import json
 import re
 from fractions import Fraction as Fr
@@ -88,7 +89,7 @@ def _variant(tmp_path, old, new, where=None):
     ('"-9/256 + t*(cos(2*pi*2/N) - cos(2*pi*3/N))"', '"-9/256 + t*t"', "gamma[2]: '-9/256 + t*t' is not affine in t"),
     ('"-9/256 + t*(cos(2*pi*2/N) - cos(2*pi*3/N))"', '"cos(pi*t)"', "is not affine in t"),
     ('"1" = "1/2 + 1/(4*N)"', '"1" = "1/2 + 1/(4*N) + t"', "alpha uses t"),
-    ('t = ["-1/16", "1/32"]', 't = ["-1/16", "1/32"]\ns = ["0", "1"]', "exactly one parameter"),
+    ('t = ["-1/16", "1/32"]', 't = ["-1/16", "1/32"]\ns = ["0", "1"]', "or t and u (and optionally depth)"),
     ('t = ["-1/16", "1/32"]', 't = "0..1"', "two rationals as strings"),
     ('name = "novara-romani-t"', 'name = "Bad"', "safe name"),
     ('[parameters]', '[family]\nbase = "x"\n[parameters]', "not both"),
@@ -202,8 +203,8 @@ def test_parametric_family_messages_in_full():
     """Every refusal of parametric_family, by its whole message (run 9d), and the optional resolution."""
     cases = [
         (_data(parameters={"t": ["0", "1"], "u": ["0", "1"]}),
-         '[parameters] declares exactly one parameter, t = ["a", "b"] (and optionally resolution)'),
-        (_data(parameters=[]), '[parameters] declares exactly one parameter, t = ["a", "b"] (and optionally resolution)'),
+         '[parameters] declares t = ["a", "b"] (and optionally resolution), or t and u (and optionally depth)'),
+        (_data(parameters=[]), '[parameters] declares t = ["a", "b"] (and optionally resolution), or t and u (and optionally depth)'),
         (_data(valence=[]), "a [parameters] file needs a [valence.general] rule that uses t"),
         (_data(valence={"3": {}}), "a [parameters] file needs a [valence.general] rule that uses t"),
     ]
@@ -242,7 +243,7 @@ def test_a_source_box_that_is_not_rational_and_the_ok_line():
     content["family"]["source"]["parameters"]["t"] = ["a", "1/32"]
     with pytest.raises(CheckFailure) as info:
         RF.verify_family_content(content)
-    assert str(info.value) == "family: source box: 'a' is not a rational 'p' or 'p/q'"
+    assert str(info.value) == "family: source box t: 'a' is not a rational 'p' or 'p/q'"
 
 
 @pytest.mark.parametrize("family", ["alpha", "beta", "gamma"])
@@ -275,3 +276,151 @@ def test_resolution_on_the_command_line_overrides_the_file(tmp_path, capsys):
     assert family_main(["--scheme", str(FILE), "--N", "9", "--out", str(tmp_path / "b")]) == 0
     doc = json.loads((tmp_path / "b" / "families" / "novara-romani-t" / "N009.json").read_text())
     assert doc["certificate"]["family"]["resolution"] == "1/1048576"
+
+
+# ---------------------------------------------------------------- two parameters: t and u (parametric_box)
+
+TU = ROOT / "schemes" / "families" / "novara-romani-tu.toml"
+TU_BOX = ROOT / "schemes" / "families" / "novara-romani-modes2-3-box.toml"
+
+
+@pytest.mark.parametrize("text, d", [
+    ("t + u", 1), ("u", 1), ("t*u", 2), ("u*u", 2), ("2*u - t/3 + 1", 1), ("cos(pi*u)", 2), ("u/(1 + t)", 2),
+    ("(t + u)*N", 1), ("(t + u)*(t - u)", 2), ("N*j", 0),
+])
+def test_degree_in_t_and_u(text, d):
+    """The total degree in t and u; in t alone, u is a constant (degree 0)."""
+    assert degree(parse(text), ("t", "u")) == d
+    assert degree(parse("u*u"), ("t",)) == 0 and degree(parse("t*u"), ("t",)) == 1
+
+
+@pytest.mark.parametrize("text", ["2*t - u/3", "t*cos(2*pi*j/N) + u*cos(2*pi*3*j/N) + 1", "(1 - t + u)/5"])
+def test_jointly_affine_expressions_are_s_plus_t_delta_t_plus_u_delta_u(text):
+    """e(t, u) = e(0, 0) + t (e(1, 0) - e(0, 0)) + u (e(0, 1) - e(0, 0)) at two points, exactly (N = 7, j = 3)."""
+    F, env = field(7), {"N": 7, "j": 3}
+
+    def at(t, u):
+        return evaluate(parse(substitute(substitute(text, t), u, "u")), env, F)
+    e00, e10, e01 = at(0, 0), at(1, 0), at(0, 1)
+    for t, u in ((Fr(-7, 3), Fr(5, 8)), (Fr(1, 64), Fr(-3, 2))):
+        assert at(t, u) == e00 + (e10 - e00) * t + (e01 - e00) * u
+
+
+def test_the_two_parameter_file_is_the_box_family():
+    """The tu file's S is Novara-Romani, Delta_t and Delta_u have the weights of modes 2 and 3, and its
+    partition of the box (N = 9, depth 6) is that of the family file with [family.delta.t] and .u, leaf by
+    leaf."""
+    from certify.family_box import analyse_box
+    from certify.model.family import deltas_definition
+    scheme, kind, (name, deltas, depth, source), box, _ = family_file(str(TU), family_data(str(TU)))
+    assert kind == "affine-box" and name == "novara-romani-tu" and depth == 6 and source == family_data(str(TU))
+    other, _, (_, deltas2, _, none), box2, _ = family_file(str(TU_BOX), family_data(str(TU_BOX)))
+    assert none is None and box == box2 == {"t": (Fr(-1, 4), Fr(1, 32)), "u": (Fr(-1, 16), Fr(1, 16))}
+    for N in (7, 9):
+        assert scheme.weights(N).values == NR.weights(N).values
+        for p in ("t", "u"):
+            point = {q: int(q == p) for q in ("t", "u")}
+            mine = scheme_from_data(deltas_definition(scheme.data, deltas, point), "a").weights(N)
+            assert mine.values == scheme_from_data(deltas_definition(NR.data, deltas2, point), "b").weights(N).values
+    a = analyse_box(scheme, deltas, box, 9, name=name, depth=6, source=source)
+    b = analyse_box(other, deltas2, box2, 9, name="b", depth=6)
+    assert a.tree == b.tree and a.leaves == b.leaves and a.fails == b.fails
+
+
+def _tu_content(depth=3):
+    from certify.family_box import analyse_box, box_certificate
+    scheme, _, (name, deltas, _, source), box, _ = family_file(str(TU), family_data(str(TU)))
+    source = {**source, "parameters": {**source["parameters"], "depth": depth}}
+    return json.loads(json.dumps(box_certificate(analyse_box(scheme, deltas, box, 7, name=name, depth=depth,
+                                                             source=source))))
+
+
+def _tu_gamma(c):
+    return c["family"]["source"]["valence"]["general"]["gamma"]
+
+
+def test_the_checker_translates_a_two_parameter_source_again():
+    from certify.check import replay_family as RF
+    got = RF.verify_family_content(_tu_content())
+    assert got.from_source and got.line().startswith(
+        f"OK family novara-romani-tu (novara-romani-tu-at-t0 + t Delta_t + u Delta_u, Delta sha256 "
+        f"{got.delta_sha256[:16]}, translated from its [parameters] file) N=7: ")
+
+
+@pytest.mark.parametrize("edit, message", [
+    (lambda c: _tu_gamma(c).__setitem__("default", "t*cos(2*pi*2*(j-1)/N) + 2*u*cos(2*pi*3*(j-1)/N)"),
+     "family: Delta is not the translation of the source file"),
+    (lambda c: c["family"]["source"]["parameters"].__setitem__("u", ["-1/16", "1/32"]),
+     "family: the box is not the source file's"),
+    (lambda c: c["family"]["source"]["parameters"].__setitem__("t", ["-1/4", "1/16"]),
+     "family: the box is not the source file's"),
+    (lambda c: c["family"]["source"]["parameters"].__setitem__("depth", 4), "family: the depth is not the source file's"),
+    (lambda c: c["family"]["source"]["valence"]["general"]["beta"].__setitem__("1", "81/256 + 1/1024"),
+     "family: the base scheme is not the source file at t = 0"),
+    (lambda c: _tu_gamma(c).__setitem__("default", "t*u"), "family: source: gamma[default]: 't*u' is not affine in t and u"),
+    (lambda c: c["family"]["source"]["parameters"].pop("u"),
+     'family: source: [parameters] declares t = ["a", "b"] (and optionally resolution), or t and u (and optionally depth)'),
+    (lambda c: c["family"]["source"]["parameters"].__setitem__("u", ["0", 1]),
+     'family: source: [parameters] u must be two rationals as strings, ["a", "b"]'),
+    (lambda c: c["family"]["source"]["parameters"].__setitem__("u", ["x", "1"]),
+     "family: source box u: 'x' is not a rational 'p' or 'p/q'"),
+])
+def test_a_forged_two_parameter_source_is_refused(edit, message):
+    from certify.check import replay_family as RF
+    from certify.check.errors import CheckFailure
+    content = _tu_content()
+    edit(content)
+    with pytest.raises(CheckFailure) as info:
+        RF.verify_family_content(content)
+    assert str(info.value) == message
+
+
+def test_parametric_box_messages_in_full():
+    """Refusals of a two-parameter file by their whole message: u in an explicit valence or in alpha, a
+    product t*u, a parameter no weight uses, a default missing; and the optional depth."""
+    from certify.model.parametric import parametric_box
+    base = family_data(str(TU))
+    cases = []
+    data = copy.deepcopy(base)
+    data["valence"]["3"] = {"alpha": ["7/12", "-1/24", "-1/24"], "beta": ["79/256", "79/256", "-19/256"],
+                            "gamma": ["85/256", "-1/32 + u", "-1/32"]}
+    cases.append((data, "[valence.3] uses u: only the general rule may"))
+    data = copy.deepcopy(base)
+    data["valence"]["general"]["alpha"]["default"] = "cos(2*pi*(j-1)/N)/(4*N) + u"
+    cases.append((data, "alpha uses u: moving alpha changes A_nu, which Conditions 2-3 fix"))
+    data = copy.deepcopy(base)
+    data["valence"]["general"]["gamma"]["2"] = "-9/256 + t*u"
+    cases.append((data, "gamma[2]: '-9/256 + t*u' is not affine in t and u"))
+    data = copy.deepcopy(base)
+    data["valence"]["general"]["gamma"] = {"default": "t*cos(2*pi*2*(j-1)/N)", "1": "81/256 + t"}
+    cases.append((data, "no weight of the general rule uses u"))
+    data = copy.deepcopy(base)
+    data["valence"]["general"]["gamma"] = {"1": "81/256 + u"}
+    data["valence"]["general"]["beta"]["1"] = "81/256 + t"
+    cases.append((data, "gamma: a general rule that uses u needs a default expression"))
+    data = copy.deepcopy(base)
+    data["parameters"]["resolution"] = "1/1024"
+    cases.append((data, '[parameters] declares t = ["a", "b"] (and optionally resolution), or t and u (and optionally depth)'))
+    for data, message in cases:
+        with pytest.raises(ParameterError) as info:
+            parametric_box(data)
+        assert str(info.value) == message
+    assert parametric_box(base)[3] == 6
+    data = copy.deepcopy(base)
+    data["parameters"].pop("depth")
+    assert parametric_box(data)[3] is None
+    with pytest.raises(ParameterError) as info:
+        parametric_family(base)
+    assert str(info.value) == '[parameters] declares t = ["a", "b"] (and optionally resolution), or t and u (and optionally depth)'
+
+
+@pytest.mark.parametrize("depth, ok", [(11, False), ("6", False), (0, True)])
+def test_the_depth_of_a_two_parameter_file(tmp_path, depth, ok):
+    text = TU.read_text().replace("depth = 6", f"depth = {json.dumps(depth)}")
+    path = tmp_path / "f.toml"
+    path.write_text(text)
+    if ok:
+        assert family_file(str(path), family_data(str(path)))[2][2] == depth
+    else:
+        with pytest.raises(UsageError, match=re.escape("[parameters] depth must be an integer in 0..10")):
+            family_file(str(path), family_data(str(path)))

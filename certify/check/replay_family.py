@@ -48,7 +48,7 @@ from fractions import Fraction
 from ..model.blocks import dependency_pieces, fourier_block, fourier_sums
 from ..model.canonical import content_hash
 from ..model.family import AFFINE, AFFINE_BOX, KINDS, PARAMETERS, ModeError, delta_definition, deltas_definition, mode_definition
-from ..model.parametric import ParameterError, base_name, parametric_family
+from ..model.parametric import ParameterError, base_name, parametric_box, parametric_family
 from ..model.scheme import NAME_PATTERN, SchemeError, scheme_from_data
 from .decode import array, integer, mapping, rational, string
 from .envelope import read_document
@@ -77,17 +77,19 @@ class FamilyCheck:
         self.delta_sha256 = None if delta is None else content_hash(delta)   # what an affine family's name stands for
         self.from_source = from_source
 
+    def _source(self):
+        return ", translated from its [parameters] file" if self.from_source else ""
+
     def line(self):
         if self.family == AFFINE_BOX:
             counts = {v: sum(1 for *_, w in self.segments if w == v) for v in ("certified", "fails", "undecided")}
             return (f"OK family {self.folder} ({self.name} + t Delta_t + u Delta_u, Delta sha256 "
-                    f"{self.delta_sha256[:16]}) N={self.N}: {counts['certified']} certified, {counts['fails']} failing, "
-                    f"{counts['undecided']} undecided sub-boxes")
+                    f"{self.delta_sha256[:16]}{self._source()}) N={self.N}: {counts['certified']} certified, "
+                    f"{counts['fails']} failing, {counts['undecided']} undecided sub-boxes")
         parts = ", ".join(f"{v} [{p}, {q}]" for p, q, v in self.segments)
         if self.family == AFFINE:
-            source = ", translated from its [parameters] file" if self.from_source else ""
-            return (f"OK family {self.folder} ({self.name} + t Delta, Delta sha256 {self.delta_sha256[:16]}{source}) "
-                    f"N={self.N}: {parts}")
+            return (f"OK family {self.folder} ({self.name} + t Delta, Delta sha256 {self.delta_sha256[:16]}"
+                    f"{self._source()}) N={self.N}: {parts}")
         return f"OK family {self.name} {self.family} mode k={self.k} N={self.N}: {parts}"
 
 
@@ -139,7 +141,7 @@ def _header(content):
 
 def _box_header(family, N):
     """Step 0 of an affine-box family: (AFFINE_BOX, name, {"t": (a, b), "u": (c, d)}, depth, N)."""
-    _keys(family, ("kind", "name", "delta", "box", "depth"), "family")
+    _keys(family, ("kind", "name", "delta", "box", "depth") + (("source",) if "source" in family else ()), "family")
     name = string(family["name"], "family: name", max_len=64)
     expect(NAME_PATTERN.fullmatch(name) is not None, f"family: name {name!r} is not a safe name")
     _keys(family["box"], PARAMETERS, "family: box")
@@ -165,8 +167,8 @@ def _schemes(content, N, k, family):
     w0 = scheme.weights(N)
     w1s = [_moved_weights(scheme, content["family"], family, k, N, p) for p in
            (PARAMETERS if family == AFFINE_BOX else [None])]
-    if family == AFFINE and "source" in content["family"]:
-        _source(content["family"], scheme)
+    if family in (AFFINE, AFFINE_BOX) and "source" in content["family"]:
+        _source(content["family"], scheme, family)
     for w1 in w1s:                              # (every kind: Conditions 1-3 read A_nu and B_0 + C_0 only)
         expect(w0.field.M == w1.field.M, "family: S_1 leaves the field of the scheme")
         expect(real(w1) and symmetric(w1, N), "family: S_1 is not real and reflection-symmetric")
@@ -191,19 +193,27 @@ def _moved_weights(scheme, record, family, k, N, p):
         raise CheckFailure(f"family: {exc}") from None
 
 
-def _source(family, scheme):
-    """An affine family translated from a [parameters] file (``source``, :mod:`certify.model.parametric`): the
-    file, translated again, gives exactly the recorded Delta and box, and S, the embedded base certificate's
-    scheme, is the file at t = 0 (named ``<name>-at-t0``); so the certificate is about the file itself."""
+def _source(family, scheme, kind):
+    """An affine (or affine-box) family translated from a [parameters] file (``source``,
+    :mod:`certify.model.parametric`): the file, translated again, gives exactly the recorded Delta (Delta_t and
+    Delta_u) and box (and depth, where the file gives one), and S, the embedded base certificate's scheme, is
+    the file at t = 0 (u = 0), named ``<name>-at-t0``; so the certificate is about the file itself."""
     source = mapping(family["source"], "family: source", ("name", "parameters"))
     expect(source["name"] == family["name"], "family: the source file's name is not the family's")
     try:
-        base, delta, box, _ = parametric_family(source)
+        if kind == AFFINE_BOX:
+            base, delta, ends, depth = parametric_box(source)
+        else:
+            (base, delta, t, _), depth = parametric_family(source), None
+            ends = {"t": t}
     except ParameterError as exc:
         raise CheckFailure(f"family: source: {exc}") from None
     expect(delta == family["delta"], "family: Delta is not the translation of the source file")
-    expect([_t(x, "family: source box") for x in array(box, "family: source box", length=2)]
-           == [rational(x, "family: box") for x in family["box"]], "family: the box is not the source file's")
+    box = family["box"] if kind == AFFINE_BOX else {"t": family["box"]}
+    for p, pair in ends.items():
+        expect([_t(x, f"family: source box {p}") for x in array(pair, f"family: source box {p}", length=2)]
+               == [rational(x, "family: box") for x in box[p]], "family: the box is not the source file's")
+    expect(depth is None or depth == family["depth"], "family: the depth is not the source file's")
     expect(scheme.data == {**base, "name": base_name(family["name"])},
            "family: the base scheme is not the source file at t = 0")
 
@@ -434,7 +444,8 @@ def _box(content, scheme, w0, w1s, N, name, box, depth):
     moving = _recorded_moves(content, w0, w1s, N, _read_box_k3)
     conds, moving = _conditions(moving) if moving else (None, [])
     leaves = _box_tree(content, box, depth, conds, moving)
-    return FamilyCheck(scheme.name, AFFINE_BOX, name, N, leaves, folder=name, delta=content["family"]["delta"])
+    return FamilyCheck(scheme.name, AFFINE_BOX, name, N, leaves, folder=name, delta=content["family"]["delta"],
+                       from_source="source" in content["family"])
 
 
 MAX_BOX_TREE = 1 << 22        # characters of a recorded quadtree (a full tree of depth 10 has about 1.4e6)

@@ -7,12 +7,12 @@ Python code is ever evaluated)::
     term   := unary (("*" | "/") unary)*
     unary  := ("+" | "-") unary | power
     power  := atom (("^" | "**") unary)?          exponent must be an integer
-    atom   := integer | decimal | "N" | "j" | "t" | "pi" | "(" expr ")"
+    atom   := integer | decimal | "N" | "j" | "t" | "u" | "pi" | "(" expr ")"
             | ("cos" | "sin" | "sqrt") "(" expr ")"
 
-The variable t is a family's parameter: a file with ``[parameters]`` (:mod:`certify.model.parametric`) uses it,
-and replaces it by rational literals before any scheme is built; evaluated anywhere else it is an
-ExpressionError ("variable t is not defined here").
+The variables t and u are a family's parameters: a file with ``[parameters]`` (:mod:`certify.model.parametric`)
+uses them, and replaces them by rational literals before any scheme is built; evaluated anywhere else each
+is an ExpressionError ("variable t is not defined here").
 
 Decimals are read as exact rationals ("0.125" is 1/8).  The argument of cos and sin
 must be a rational multiple of pi; the argument of sqrt must be a rational number
@@ -118,7 +118,7 @@ NODE_WORK = 8192
 """Work charged for visiting one syntax-tree node (the interpreter's overhead, about 8 us)."""
 
 FUNCTIONS = ("cos", "sin", "sqrt")
-VARIABLES = ("N", "j", "t")
+VARIABLES = ("N", "j", "t", "u")
 _TOKEN = re.compile(r"\s*(?:(\d+\.\d*|\.\d+|\d+)|(\*\*|[-+*/^()])|([A-Za-z_]+))")
 
 
