@@ -51,7 +51,7 @@ import flint
 from .condition4 import admissible, c_interval
 from .conditions import reality_claim, symmetry_claim
 from .model.blocks import dependency_pieces, fourier_block, fourier_sums
-from .model.family import AFFINE, AFFINE_BOX, PARAMETERS, ModeError, delta_definition, deltas_definition, kind_of, mode_definition
+from .model.family import AFFINE, ModeError, delta_definition, kind_of, mode_definition
 from .model.scheme import SchemeError, scheme_from_data
 from .spectrum import charpoly
 

@@ -3,6 +3,8 @@
 import re
 from pathlib import Path
 
+import pytest
+
 from certify.model.scheme import SCHEMES_DIR
 
 PAPER_SCHEMES = ("li-ma-bao", "deng-ma", "novara-romani")
@@ -49,3 +51,13 @@ def write_variant(tmp_path, base, edits, name="variant"):
     path = Path(tmp_path) / f"{name}.toml"
     path.write_text(text)
     return path
+
+
+def family_refusal(content):
+    """The one-line message with which the checker refuses a family certificate's ``content`` (the test fails
+    if it is accepted)."""
+    from certify.check.errors import CheckFailure
+    from certify.check.replay_family import verify_family_content
+    with pytest.raises(CheckFailure) as info:
+        verify_family_content(content)
+    return str(info.value)

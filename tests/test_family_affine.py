@@ -21,6 +21,8 @@ from certify.model.family import ModeError, delta_definition, mode_definition
 from certify.model.canonical import content_hash
 from certify.model.scheme import load_scheme, scheme_from_data
 
+from helpers import family_refusal
+
 NR = load_scheme("novara-romani")
 MODE2 = {"gamma": {"default": "cos(2*pi*2*(j-1)/N)"}}
 MODES23 = {"gamma": {"default": "cos(2*pi*2*(j-1)/N) - cos(2*pi*3*(j-1)/N)"}}
@@ -233,9 +235,7 @@ def test_affine_records_refused_by_whole_message(edit, message):
     every field of a moving K3 and the couplings, with their bounds."""
     content = json.loads(json.dumps(family_certificate(analyse_affine(NR, MODES23, ("-1/16", "1/32"), 9, name="x"))))
     edit(content)
-    with pytest.raises(CheckFailure) as info:
-        RF.verify_family_content(content)
-    assert str(info.value) == message
+    assert family_refusal(content) == message
 
 
 def test_a_zero_delta_of_alpha_is_accepted_by_the_checker():
@@ -375,14 +375,10 @@ def test_affine_messages_in_full():
     for edit, message in cases:
         content = _content9()
         edit(content)
-        with pytest.raises(CheckFailure) as info:
-            RF.verify_family_content(content)
-        assert str(info.value) == message
+        assert family_refusal(content) == message
     content = json.loads(json.dumps(family_certificate(analyse_affine(NR, MODE2, (0, Fr(1, 64)), 7, name="x"))))
     content["family"]["delta"] = {"gamma": {"default": "cos(pi*(j-1)/N)/1000"}}
-    with pytest.raises(CheckFailure) as info:
-        RF.verify_family_content(content)
-    assert str(info.value) == "family: S_1 leaves the field of the scheme"
+    assert family_refusal(content) == "family: S_1 leaves the field of the scheme"
     with pytest.raises(FamilyError) as info:
         analyse_affine(NR, content["family"]["delta"], (0, 1), 7, name="x")
     assert str(info.value) == "Delta needs Q(zeta_14), the scheme Q(zeta_7)"
@@ -396,9 +392,7 @@ def test_an_irrational_move_of_k3_is_refused():
         analyse_affine(NR, delta, (0, 1), 8, name="x")
     content = json.loads(json.dumps(family_certificate(analyse_affine(NR, MODE2, (0, Fr(1, 64)), 8, name="x"))))
     content["family"]["delta"] = delta
-    with pytest.raises(CheckFailure) as info:
-        RF.verify_family_content(content)
-    assert str(info.value) == "block 2: the entry (2, 2) moves by an irrational amount"
+    assert family_refusal(content) == "block 2: the entry (2, 2) moves by an irrational amount"
 
 
 def test_mode_blocks_messages(monkeypatch):
@@ -549,9 +543,7 @@ def test_transfer_points_as_ordinary_schemes(t, certified):
 def test_a_transfer_certificate_without_block_0_is_refused():
     content = json.loads(json.dumps(family_certificate(analyse_affine(NR, TRANSFER, (-1, 1), 6, name="transfer"))))
     content["moved"]["k3"] = []
-    with pytest.raises(CheckFailure) as info:
-        RF.verify_family_content(content)
-    assert str(info.value).startswith("moved: the recorded moving K3 are not")
+    assert family_refusal(content).startswith("moved: the recorded moving K3 are not")
 
 
 _coeff = st.fractions(min_value=-3, max_value=3, max_denominator=9)

@@ -15,11 +15,13 @@ from certify.check import replay_family as RF
 from certify.check.errors import CheckFailure
 from certify.check.verify import verify_paths
 from certify.condition4 import admissible
-from certify.family import FamilyError, analyse
+from certify.family import analyse
 from certify.family_box import analyse_box, box_certificate
 from certify.family_cli import UsageError, family_data, family_file
 from certify.model.family import ModeError, deltas_definition
 from certify.model.scheme import load_scheme, scheme_from_data
+
+from helpers import family_refusal
 
 ROOT = Path(__file__).resolve().parent.parent
 FILE = ROOT / "schemes" / "families" / "novara-romani-modes2-3-box.toml"
@@ -137,9 +139,7 @@ def _flip(symbol_from, symbol_to):
 def test_forged_box_certificates_are_refused(edit, message):
     content = _content()
     edit(content)
-    with pytest.raises(CheckFailure) as info:
-        RF.verify_family_content(content)
-    assert message in str(info.value)
+    assert message in family_refusal(content)
 
 
 def test_a_failing_leaf_must_name_the_failing_k3():
@@ -226,9 +226,7 @@ def test_box_records_refused_by_whole_message(edit, message):
     """Each datum of an affine-box record, malformed, refused by its whole one-line message (run 9f)."""
     content = _content()
     edit(content)
-    with pytest.raises(CheckFailure) as info:
-        RF.verify_family_content(content)
-    assert str(info.value) == message
+    assert family_refusal(content) == message
 
 
 def _forged_root(box, failing, depth=0):
@@ -247,9 +245,7 @@ def test_a_failing_leaf_on_both_sides_or_on_the_a4_line_is_refused():
             ({"t": ("-1/5", "1/5"), "u": ("0", "0")}, 0, "tree: sub-box [-1/5, 1/5] x [0, 0]: the corners lie on both sides"),
             ({"t": ("0", "0"), "u": ("11/1920", "1/16")}, 1,
              "tree: sub-box [0, 0] x [11/1920, 1/16]: a4 vanishes on the sub-box (a root lambda = 1/4)")):
-        with pytest.raises(CheckFailure) as info:
-            RF.verify_family_content(_forged_root(box, failing))
-        assert str(info.value) == message
+        assert family_refusal(_forged_root(box, failing)) == message
 
 
 @pytest.mark.parametrize("edit, message", [
@@ -269,9 +265,7 @@ def test_box_moved_records_refused_by_whole_message(edit, message):
     """The ``moved`` record of an affine-box certificate, malformed, refused by its whole message (run 9f)."""
     content = _content()
     edit(content)
-    with pytest.raises(CheckFailure) as info:
-        RF.verify_family_content(content)
-    assert str(info.value) == message
+    assert family_refusal(content) == message
 
 
 def test_a_box_moving_block_0_and_block_3():

@@ -17,6 +17,7 @@ from certify.model.expr import ExpressionError, evaluate, parse
 from certify.model.field import field
 from certify.model.scheme import load_scheme, scheme_from_data
 from certify.model.parametric import ParameterError, degree, parametric_family, substitute
+from helpers import family_refusal
 
 ROOT = Path(__file__).resolve().parent.parent
 FILE = ROOT / "schemes" / "families" / "novara-romani-t.toml"
@@ -172,13 +173,9 @@ def _gamma(c):
 def test_a_forged_source_is_refused(edit, message):
     """The source file, edited (its name, Delta, box, S, affinity, shape), no longer translates to what the
     certificate records: refused by the whole message."""
-    from certify.check import replay_family as RF
-    from certify.check.errors import CheckFailure
     content = _source_content()
     edit(content)
-    with pytest.raises(CheckFailure) as info:
-        RF.verify_family_content(content)
-    assert str(info.value) == message
+    assert family_refusal(content) == message
 
 
 
@@ -235,15 +232,12 @@ def test_parametric_family_messages_in_full():
 
 def test_a_source_box_that_is_not_rational_and_the_ok_line():
     from certify.check import replay_family as RF
-    from certify.check.errors import CheckFailure
     content = _source_content()
     assert RF.verify_family_content(content).line().startswith(
         "OK family novara-romani-t (novara-romani-t-at-t0 + t Delta, Delta sha256 505ac68f40f0c0fd, translated "
         "from its [parameters] file) N=7: fails [-1/16, ")
     content["family"]["source"]["parameters"]["t"] = ["a", "1/32"]
-    with pytest.raises(CheckFailure) as info:
-        RF.verify_family_content(content)
-    assert str(info.value) == "family: source box t: 'a' is not a rational 'p' or 'p/q'"
+    assert family_refusal(content) == "family: source box t: 'a' is not a rational 'p' or 'p/q'"
 
 
 @pytest.mark.parametrize("family", ["alpha", "beta", "gamma"])
@@ -366,13 +360,9 @@ def test_the_checker_translates_a_two_parameter_source_again():
      "family: source box u: 'x' is not a rational 'p' or 'p/q'"),
 ])
 def test_a_forged_two_parameter_source_is_refused(edit, message):
-    from certify.check import replay_family as RF
-    from certify.check.errors import CheckFailure
     content = _tu_content()
     edit(content)
-    with pytest.raises(CheckFailure) as info:
-        RF.verify_family_content(content)
-    assert str(info.value) == message
+    assert family_refusal(content) == message
 
 
 def test_parametric_box_messages_in_full():
