@@ -16,7 +16,6 @@ one-line error; for a valence whose weights cannot be evaluated the other valenc
 """
 
 import argparse
-import contextlib
 import json
 import signal
 import sys

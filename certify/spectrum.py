@@ -66,7 +66,7 @@ from .check.decisions import (bounded_curvature_verdict, c1_spectrum_verdict, co
 from .conditions import Claim, condition_name, reality_claim, table3
 from .encode import ball, exact
 from .model.numtheory import is_prime, prime_factors
-from .model.poly import (dot, element, poly_conj, poly_deg, poly_deriv, poly_div_exact, poly_divmod, poly_eval,
+from .model.poly import (dot, element, poly_conj, poly_deg, poly_deriv, poly_div_exact, poly_eval,
                          poly_gcd, poly_monic, poly_mul, poly_sub)
 from .model.topology import POINTS
 

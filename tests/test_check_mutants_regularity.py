@@ -12,7 +12,6 @@ the checker re-verifies it: M-hat_1 v = v/2, v_37 = 1) or the primitives are cal
 
 import copy
 import hashlib
-import json
 import struct
 from fractions import Fraction
 from math import ceil, floor

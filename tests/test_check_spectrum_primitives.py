@@ -9,7 +9,7 @@ _Factor.is_real_root, _Factor.cauchy_bound).
 import os
 import random
 from fractions import Fraction
-from math import gcd, isqrt
+from math import isqrt
 
 import pytest
 from hypothesis import HealthCheck, assume, given, settings, strategies as st
