@@ -1,7 +1,8 @@
 """``certify family --scheme NAME --mode K --t A..B --N LIST [--family gamma|beta]``: scheme families
 (certify.family); also ``certify family --scheme FAMILY.toml --N LIST`` and ``certify --scheme FAMILY.toml
 --N LIST`` for a family file (:func:`family_file`: a mode, an affine family S + t Delta with
-``[family.delta]``, or a scheme file with ``[parameters] t = [a, b]``, :mod:`certify.model.parametric`).
+``[family.delta]``, two parameters with ``[family.delta.t]`` and ``[family.delta.u]``, or a scheme file with
+``[parameters] t = [a, b]`` (and ``u = [c, d]``), :mod:`certify.model.parametric`).
 
 Per valence, one line: the exact t-interval of the box on which S_t (every gamma_j plus
 t cos(2 pi k (j - 1) / N); or every beta_j plus t (cos(2 pi k (j - 1) / N) + cos(2 pi k (j - 2) / N))) stays
@@ -32,7 +33,8 @@ DESCRIPTION = ("For the family S_t of a scheme whose gammas (or betas) move alon
                "moves only entries between pieces: certified for every t.  A family file (schemes/families/*.toml) "
                "may instead declare any direction Delta ([family.delta]) or write the weights in a parameter t "
                "([parameters]): every block is classified exactly and the certified t is the intersection of the "
-               "intervals of the moving K3.")
+               "intervals of the moving K3; with two parameters t and u ([family.delta.t] and [family.delta.u], or "
+               "[parameters] t and u) the box is partitioned into certified, failing and undecided sub-boxes.")
 
 
 class UsageError(ValueError):
