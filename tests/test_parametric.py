@@ -16,7 +16,7 @@ from certify.family_cli import UsageError, family_data, family_file
 from certify.model.expr import ExpressionError, evaluate, parse
 from certify.model.field import field
 from certify.model.scheme import load_scheme, scheme_from_data
-from certify.model.parametric import ParameterError, degree, parametric_family, substitute
+from certify.model.parametric import ParameterError, degree, parametric_box, parametric_family, substitute
 from helpers import family_refusal
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -280,7 +280,8 @@ TU_BOX = ROOT / "schemes" / "families" / "novara-romani-modes2-3-box.toml"
 
 @pytest.mark.parametrize("text, d", [
     ("t + u", 1), ("u", 1), ("t*u", 2), ("u*u", 2), ("2*u - t/3 + 1", 1), ("cos(pi*u)", 2), ("u/(1 + t)", 2),
-    ("(t + u)*N", 1), ("(t + u)*(t - u)", 2), ("N*j", 0),
+    ("(t + u)*N", 1), ("(t + u)*(t - u)", 2), ("N*j", 0), ("-u", 1), ("u + 1", 1), ("-(u*u)", 2), ("u*u + 1", 2),
+    ("u*u/2", 2), ("1/(1 + u)", 2), ("u^2", 2), ("2^u", 2),
 ])
 def test_degree_in_t_and_u(text, d):
     """The total degree in t and u; in t alone, u is a constant (degree 0)."""
@@ -368,7 +369,6 @@ def test_a_forged_two_parameter_source_is_refused(edit, message):
 def test_parametric_box_messages_in_full():
     """Refusals of a two-parameter file by their whole message: u in an explicit valence or in alpha, a
     product t*u, a parameter no weight uses, a default missing; and the optional depth."""
-    from certify.model.parametric import parametric_box
     base = family_data(str(TU))
     cases = []
     data = copy.deepcopy(base)
@@ -414,3 +414,18 @@ def test_the_depth_of_a_two_parameter_file(tmp_path, depth, ok):
     else:
         with pytest.raises(UsageError, match=re.escape("[parameters] depth must be an integer in 0..10")):
             family_file(str(path), family_data(str(path)))
+
+
+def test_what_the_translation_leaves_to_the_scheme_reader():
+    """A general rule's table entry that is not a string, or a general weight written as a list, is not the
+    translation's to judge (it does not use a parameter as an expression): the translation goes on, and the
+    scheme reader refuses the file with its own one-line message (run 9i)."""
+    data = copy.deepcopy(family_data(str(TU)))
+    data["valence"]["general"]["gamma"]["3"] = 5
+    base, deltas, _, _ = parametric_box(data)
+    assert base["valence"]["general"]["gamma"]["3"] == 5 and deltas["t"]["gamma"]["3"] == "0"
+    data = copy.deepcopy(family_data(str(FILE)))
+    data["valence"]["general"]["beta"] = ["t", "0"]
+    base, delta, _, _ = parametric_family(data)
+    assert base["valence"]["general"]["beta"] == ["t", "0"] and set(delta) == {"gamma"}
+

@@ -154,8 +154,9 @@ def _box_header(family, N):
     return AFFINE_BOX, name, box, integer(family["depth"], "family: depth", 0, MAX_BOX_DEPTH), N
 
 
-def _schemes(content, N, k, family):
-    """Steps 1-2: the base certificate replays and is certified; S and S_1 (their weights at N)."""
+def _schemes(content, N, k, family, box):
+    """Steps 1-2: the base certificate replays and is certified; S and S_1 (their weights at N); ``box``: the
+    header's (for a recorded source)."""
     from .verify import real, symmetric, verify_content
     base = content["base"]
     expect(isinstance(base, dict) and base.get("N") == N, "base: not a valence certificate of N")
@@ -168,7 +169,7 @@ def _schemes(content, N, k, family):
     w1s = [_moved_weights(scheme, content["family"], family, k, N, p) for p in
            (PARAMETERS if family == AFFINE_BOX else [None])]
     if family in (AFFINE, AFFINE_BOX) and "source" in content["family"]:
-        _source(content["family"], scheme, family)
+        _source(content["family"], scheme, family, box)
     for w1 in w1s:                              # (every kind: Conditions 1-3 read A_nu and B_0 + C_0 only)
         expect(w0.field.M == w1.field.M, "family: S_1 leaves the field of the scheme")
         expect(real(w1) and symmetric(w1, N), "family: S_1 is not real and reflection-symmetric")
@@ -193,7 +194,7 @@ def _moved_weights(scheme, record, family, k, N, p):
         raise CheckFailure(f"family: {exc}") from None
 
 
-def _source(family, scheme, kind):
+def _source(family, scheme, kind, box):
     """An affine (or affine-box) family translated from a [parameters] file (``source``,
     :mod:`certify.model.parametric`): the file, translated again, gives exactly the recorded Delta (Delta_t and
     Delta_u) and box (and depth, where the file gives one), and S, the embedded base certificate's scheme, is
@@ -209,10 +210,10 @@ def _source(family, scheme, kind):
     except ParameterError as exc:
         raise CheckFailure(f"family: source: {exc}") from None
     expect(delta == family["delta"], "family: Delta is not the translation of the source file")
-    box = family["box"] if kind == AFFINE_BOX else {"t": family["box"]}
-    for p, pair in ends.items():
-        expect([_t(x, f"family: source box {p}") for x in array(pair, f"family: source box {p}", length=2)]
-               == [rational(x, "family: box") for x in box[p]], "family: the box is not the source file's")
+    box = box if kind == AFFINE_BOX else {"t": box}
+    for p, pair in ends.items():              # (two strings: checked by the translation)
+        expect(tuple(_t(x, f"family: source box {p}") for x in pair) == tuple(box[p]),
+               "family: the box is not the source file's")
     expect(depth is None or depth == family["depth"], "family: the depth is not the source file's")
     expect(scheme.data == {**base, "name": base_name(family["name"])},
            "family: the base scheme is not the source file at t = 0")
@@ -502,7 +503,7 @@ def _box_leaf(symbol, failing, sub, d, depth, conds, moving):
 def verify_family_content(content):
     """Replay a family certificate's content; returns a :class:`FamilyCheck` or raises CheckFailure."""
     family, k, box, resolution, N = _header(content)
-    scheme, w0, w1 = _schemes(content, N, k, family)
+    scheme, w0, w1 = _schemes(content, N, k, family, box)
     if family == AFFINE_BOX:
         return _box(content, scheme, w0, w1, N, k, box, resolution)
     if family == AFFINE:
