@@ -116,11 +116,15 @@ class FamilyResult:
                     f"and {self.N - self.k} move: no eigenvalue depends on t)")
         ends = "; ".join(f"{side} end {show_number(v)}: {cond}, {_MEANING[cond]}"
                          for side, (cond, v) in self.ends.items())
+        return self._interval_line(head, box, ends)
+
+    def _interval_line(self, head, box, detail):
+        """The line of a family whose certified t is one interval (or none), with ``detail`` in parentheses."""
         if self.certified is None:
-            return f"{head}: certified for no t of the {box} ({ends})"
+            return f"{head}: certified for no t of the {box} ({detail})"
         lo, hi, lo_closed, hi_closed = self.certified
         return (f"{head}: certified for t in {'[' if lo_closed else '('}{_short(lo)}, {_short(hi)}"
-                f"{']' if hi_closed else ')'} of the {box}, not certified for the other t of the box ({ends})")
+                f"{']' if hi_closed else ')'} of the {box}, not certified for the other t of the box ({detail})")
 
     def _affine_line(self, head, box):
         couplings = self.moved["couplings"]
@@ -130,11 +134,7 @@ class FamilyResult:
             return f"{head}: certified for every t of the {box} ({moved}: no eigenvalue depends on t)"
         ends = "; ".join(f"{side} end {show_number(v)} (block {self.binding[side]}): {cond}, {_MEANING[cond]}"
                          for side, (cond, v) in self.ends.items())
-        if self.certified is None:
-            return f"{head}: certified for no t of the {box} ({moved}; {ends})"
-        lo, hi, lo_closed, hi_closed = self.certified
-        return (f"{head}: certified for t in {'[' if lo_closed else '('}{_short(lo)}, {_short(hi)}"
-                f"{']' if hi_closed else ')'} of the {box}, not certified for the other t of the box ({moved}; {ends})")
+        return self._interval_line(head, box, f"{moved}; {ends}")
 
 
 _MEANING = {"a4": "a root lambda = 1/4 (still certified at the end)",
@@ -242,18 +242,13 @@ def _clip(ends, box):
 def analyse(scheme, k, box, N, max_depth=10, family="gamma"):
     """The :class:`FamilyResult` at valence N of the family S_t, t in the closed rational box (a, b), moving
     ``family`` ("gamma": module docstring; "beta": only couplings move, :func:`classify`)."""
-    from .api import certify_valence
     box = (Fraction(box[0]), Fraction(box[1]))
     out = FamilyResult(N, k, box, family)
     if not 2 <= k or 2 * k >= N:
         out.why = f"the theorem needs 2 <= k < N/2 (k = {k}, N = {N})"
         return out
-    if N in scheme.explicit_valences() or not scheme.defines(N):
-        out.why = f"{scheme.name} has no general rule at N = {N}"
-        return out
-    base = certify_valence(scheme, N, max_depth)
-    if not base.certified:
-        out.why = f"{scheme.name} itself is not certified at N = {N}: {base.reason}"
+    base, out.why = base_certificate(scheme, N, max_depth)
+    if out.why:
         return out
     moved_scheme = mode_scheme(scheme, k, 1, family)
     w0, w1 = scheme.weights(N), moved_scheme.weights(N)
@@ -261,7 +256,7 @@ def analyse(scheme, k, box, N, max_depth=10, family="gamma"):
         raise FamilyError(f"the mode needs Q(zeta_{w1.field.M}), the scheme Q(zeta_{w0.field.M})")
     if not symmetry_claim(w1).result:
         raise FamilyError(f"the mode breaks the reflection symmetry of {scheme.name}'s rules")
-    out.base = base.content
+    out.base = base
     moving = classify(w0, w1, N)
     if family == "beta":
         if moving != {k: None, N - k: None}:
@@ -309,6 +304,18 @@ def delta_scheme(scheme, delta, t):
         return scheme_from_data(delta_definition(scheme.data, delta, t), f"{scheme.name} + t Delta")
     except (ModeError, SchemeError) as exc:
         raise FamilyError(f"{scheme.name}: {exc}") from None
+
+
+def base_certificate(scheme, N, max_depth):
+    """(the content of S's valence certificate at N, "") when S has a general rule at N and is certified there
+    (the main job's proof, :func:`certify.api.certify_valence`); else (None, why)."""
+    from .api import certify_valence
+    if N in scheme.explicit_valences() or not scheme.defines(N):
+        return None, f"{scheme.name} has no general rule at N = {N}"
+    base = certify_valence(scheme, N, max_depth)
+    if not base.certified:
+        return None, f"{scheme.name} itself is not certified at N = {N}: {base.reason}"
+    return base.content, ""
 
 
 def classify(w0, w1, N):
@@ -407,20 +414,15 @@ def analyse_affine(scheme, delta, box, N, max_depth=10, name="family", source=No
     certified exactly for the t at which every moving K3 is admissible: the intersection of the intervals
     of the gamma theorem, one per moving block (module docstring).  ``source``: the [parameters] file that S
     and Delta were translated from (:mod:`certify.model.parametric`), recorded in the certificate."""
-    from .api import certify_valence
     box = (Fraction(box[0]), Fraction(box[1]))
     out = FamilyResult(N, 0, box, "affine")
     out.name, out.delta, out.source = name, delta, source
-    if N in scheme.explicit_valences() or not scheme.defines(N):
-        out.why = f"{scheme.name} has no general rule at N = {N}"
-        return out
-    base = certify_valence(scheme, N, max_depth)
-    if not base.certified:
-        out.why = f"{scheme.name} itself is not certified at N = {N}: {base.reason}"
+    base, out.why = base_certificate(scheme, N, max_depth)
+    if out.why:
         return out
     w0, w1 = scheme.weights(N), delta_scheme(scheme, delta, 1).weights(N)
     check_direction(scheme, w0, w1, "Delta")
-    out.base = base.content
+    out.base = base
     moving = classify(w0, w1, N)
     F, C = w0.field, fourier_sums(w0, "gamma")
     out.k3 = [Moving(nu, i, piece, s, F.cos_turns(Fraction(nu, N)), C[nu])

@@ -27,7 +27,7 @@ from dataclasses import dataclass, field as dc_field
 from fractions import Fraction
 
 from .condition4 import admissible, conditions_cC
-from .family import FamilyError, check_direction, classify, show_number
+from .family import FamilyError, base_certificate, check_direction, classify, show_number
 from .model.blocks import fourier_sums
 from .model.family import AFFINE_BOX, PARAMETERS, ModeError, deltas_definition
 from .model.scheme import SchemeError, scheme_from_data
@@ -85,24 +85,19 @@ def analyse_box(scheme, deltas, box, N, max_depth=10, name="family", depth=DEFAU
     """The :class:`BoxResult` at valence N of S + t Delta_t + u Delta_u on ``box`` = {"t": (a, b), "u": (c, d)}
     (module docstring).  ``source``: the two-parameter [parameters] file S and the Deltas were translated
     from (:func:`certify.model.parametric.parametric_box`), recorded in the certificate."""
-    from .api import certify_valence
     box = {p: (Fraction(box[p][0]), Fraction(box[p][1])) for p in PARAMETERS}
     out = BoxResult(N, name, box, depth, deltas=deltas, source=source)
     if not 0 <= depth <= MAX_DEPTH:
         raise FamilyError(f"depth {depth}: use 0..{MAX_DEPTH}")
-    if N in scheme.explicit_valences() or not scheme.defines(N):
-        out.why = f"{scheme.name} has no general rule at N = {N}"
-        return out
-    base = certify_valence(scheme, N, max_depth)
-    if not base.certified:
-        out.why = f"{scheme.name} itself is not certified at N = {N}: {base.reason}"
+    base, out.why = base_certificate(scheme, N, max_depth)
+    if out.why:
         return out
     w0 = scheme.weights(N)
     w1s = [_scheme_at(scheme, deltas, {q: int(q == p) for q in PARAMETERS}, f"{scheme.name} + Delta_{p}").weights(N)
            for p in PARAMETERS]
     for p, w1 in zip(PARAMETERS, w1s):
         check_direction(scheme, w0, w1, f"Delta_{p}")
-    out.base = base.content
+    out.base = base
     moving = classify(w0, w1s, N)
     F, C = w0.field, fourier_sums(w0, "gamma")
     k3 = [(nu, m[0], m[1], m[2], F.cos_turns(Fraction(nu, N)), C[nu]) for nu, m in sorted(moving.items()) if m]
