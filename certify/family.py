@@ -39,8 +39,9 @@ eigenvector of 1, whose piece, like the pieces of 1/4, lies outside K3; K3 of bl
 c = 1), and A_nu, B_0 + C_0 (Conditions 1-3) must not change; S_t is certified exactly on the intersection
 of the gamma theorem's intervals of the moving K3 (at c = cos(2 pi nu/N), nu = 0 included).  The family
 certificate (:func:`family_certificate`, schema ``certify-family/1``) is replayed by
-:mod:`certify.check.replay_family`.  Not yet: Delta of alpha, several parameters, general parameter
-boxes (docs/families.md).
+:mod:`certify.check.replay_family`; two parameters on a box: :mod:`certify.family_box`.  Not yet: a Delta
+with a nu = +-1 part (it moves the characteristic map; docs/families.md), more than two parameters (alpha
+cannot move: Conditions 1-3 fix every A_nu).
 """
 
 from dataclasses import dataclass, field as dc_field
@@ -322,7 +323,8 @@ def classify(w0, w1, N):
     """Every block of S_1 = S + Delta against S's (exact): {nu: None (it moves only entries between pieces)
     or (i, piece, s) (also, or only, the diagonal entry (i, i) = C_nu of its piece K3, by s)} for the blocks
     that move; FamilyError for a block outside the two classes (module docstring): blocks 1, N - 1
-    moving, block 0 moving with a row of S_1's not summing to 1, moving entries that join pieces, several entries inside pieces, or another entry inside one.
+    moving, block 0 moving with a row of S_1's not summing to 1, moving entries that join pieces, several
+    entries inside pieces, or another entry inside one.
     ``w1`` may be a list (S + Delta_p for each parameter p of a box): then the classes are those of all the
     blocks together (their joint graph) and s is the tuple of the moves, 0 for a parameter that leaves C_nu."""
     many = isinstance(w1, (list, tuple))

@@ -34,13 +34,14 @@ An ``affine`` family (S + t Delta, Delta recorded as t-free expressions of beta 
 :func:`certify.model.family.delta_definition`): steps 1-2, and A_nu (every nu) and B_0 + C_0 of S_1 are S's
 (Conditions 1-3 read nothing else); step 3 is :func:`_classify` for every block (neither 1 nor N - 1 moves;
 block 0 may, if the rows of S_1's sum to 1 like S's, so that for every t the constant vector is the
-eigenvector of 1 (convergence; its eigenvalues 1 and 1/4 lie outside K3 and stay); the moving entries keep the pieces; inside pieces only the diagonal entry of a K3, which is the quartic at
-C0 and C0 + s), compared with the recorded ``moved`` (``k3``: nu, entry, piece, s; ``couplings``: nu);
-steps 5-6 with every moving K3 at once (:func:`_admissible` is the conjunction: an intersection of
-intervals, one interval, so a failing segment's witness and near end decide it as for one piece; a4 of one
-strict sign on a failing segment for every moving K3).  With no moving K3: one certified segment, the box.
-An affine family may record its ``source``, the [parameters] file it was translated from: translated again
-(:func:`_source`), it must give the recorded Delta and box and, at t = 0, the base certificate's scheme.
+eigenvector of 1 (convergence; its eigenvalues 1 and 1/4 lie outside K3 and stay); the moving entries keep the
+pieces; inside pieces only the diagonal entry of a K3, which is the quartic at C0 and C0 + s), compared with
+the recorded ``moved`` (``k3``: nu, entry, piece, s; ``couplings``: nu); steps 5-6 with every moving K3 at
+once (:func:`_admissible` is the conjunction: an intersection of intervals, one interval, so a failing
+segment's witness and near end decide it as for one piece; a4 of one strict sign on a failing segment for
+every moving K3). With no moving K3: one certified segment, the box. An affine family may record its
+``source``, the [parameters] file it was translated from: translated again (:func:`_source`), it must give the
+recorded Delta and box and, at t = 0, the base certificate's scheme.
 """
 
 from fractions import Fraction
@@ -356,14 +357,14 @@ class _Support:
 
 
 def _classify(w0, w1, N):
-    """Step 3 of an affine family: every block of S_1 against S's, exactly.  A block that moves is not 1 or
-    N - 1 (they carry 1/2 and the characteristic map), nor 0 unless every row of S_1's block 0 sums to 1
-    (so does every block_0(t), affine in t: the constant eigenvector of 1); its moving entries leave the pieces of S's block those of both blocks' graph together (so every
-    block(t) has S's pieces); inside the pieces at most the diagonal entry (i, i) of a piece of four indices
-    moves, by a rational s, and that piece is the quartic of (4.5) at C0 and C0 + s (:func:`_piece`).
-    Returns (k3 = [(nu, i, piece, s, c, C0)], couplings = [nu]) in the order of nu.  ``w1`` may be a list (an
-    affine-box family: S + Delta_p per parameter): the joint graph of all the blocks, and s the tuple of the
-    moves of the entry (0 for a parameter that leaves it)."""
+    """Step 3 of an affine family: every block of S_1 against S's, exactly. A block that moves is not 1 or N - 1
+    (they carry 1/2 and the characteristic map), nor 0 unless every row of S_1's block 0 sums to 1 (so does
+    every block_0(t), affine in t: the constant eigenvector of 1); its moving entries leave the pieces of S's
+    block those of both blocks' graph together (so every block(t) has S's pieces); inside the pieces at most
+    the diagonal entry (i, i) of a piece of four indices moves, by a rational s, and that piece is the quartic
+    of (4.5) at C0 and C0 + s (:func:`_piece`). Returns (k3 = [(nu, i, piece, s, c, C0)], couplings = [nu]) in
+    the order of nu. ``w1`` may be a list (an affine-box family: S + Delta_p per parameter): the joint graph
+    of all the blocks, and s the tuple of the moves of the entry (0 for a parameter that leaves it)."""
     many = isinstance(w1, list)
     w1s = w1 if many else [w1]
     k3, couplings = [], []
@@ -373,7 +374,8 @@ def _classify(w0, w1, N):
         if not moving:
             continue
         expect(nu not in (1, N - 1), f"block {nu} moves with t")
-        expect(nu != 0 or not any(b1.rows_not_summing_to_one() for b1 in b1s), "block 0: a row of S_1's does not sum to 1")
+        expect(nu != 0 or not any(b1.rows_not_summing_to_one() for b1 in b1s),
+               "block 0: a row of S_1's does not sum to 1")
         pieces = dependency_pieces(b0)
         expect(sorted(dependency_pieces(_Support(b0, *b1s))) == sorted(pieces), f"block {nu}: the moving entries join pieces")
         where = {i: n for n, p in enumerate(pieces) for i in p}

@@ -17,16 +17,16 @@ checker, :mod:`certify.check.replay_family`, which re-translates a certificate's
 
 Affinity is proven on the syntax tree (:func:`degree`): every expression is a polynomial of degree <= 1 in t
 whose coefficients are t-free expressions (t only in sums, differences, negations, products with a t-free
-factor and quotients by a t-free divisor; never inside cos, sin, sqrt or a power).  For such an expression
-e, e(t) = e(0) + t (e(1) - e(0)) identically, so with S the file at t = 0 (every t replaced by ``(0)``) and
-Delta = ``(e with t = (1)) - (e with t = (0))`` the scheme at t is exactly S + t Delta
-(:func:`certify.model.family.delta_definition`), whose analysis and certificate are those of the affine
-class.  With two parameters (``[parameters] t = [...]``, ``u = [...]``, optionally ``depth``, the quadtree's
-levels) the degree is the total degree in t and u (so no product t*u), e(t, u) = e(0, 0) + t (e(1, 0) -
-e(0, 0)) + u (e(0, 1) - e(0, 0)) identically, and S is the file at t = u = 0, Delta_t and Delta_u those
-differences (:func:`parametric_box`).  Explicit valences ([valence.N]) and alpha must not use a parameter.  Nothing here decides a result: it
-translates the file; the family certificate records the file (``source``), S (in its base certificate) and
-Delta, and the checker translates the file again and compares.
+factor and quotients by a t-free divisor; never inside cos, sin, sqrt or a power). For such an expression e,
+e(t) = e(0) + t (e(1) - e(0)) identically, so with S the file at t = 0 (every t replaced by ``(0)``) and Delta
+= ``(e with t = (1)) - (e with t = (0))`` the scheme at t is exactly S + t Delta
+(:func:`certify.model.family.delta_definition`), whose analysis and certificate are those of the affine class.
+With two parameters (``[parameters] t = [...]``, ``u = [...]``, optionally ``depth``, the quadtree's levels)
+the degree is the total degree in t and u (so no product t*u), e(t, u) = e(0, 0) + t (e(1, 0) - e(0, 0)) + u
+(e(0, 1) - e(0, 0)) identically, and S is the file at t = u = 0, Delta_t and Delta_u those differences
+(:func:`parametric_box`). Explicit valences ([valence.N]) and alpha must not use a parameter. Nothing here
+decides a result: it translates the file; the family certificate records the file (``source``), S (in its base
+certificate) and Delta, and the checker translates the file again and compares.
 """
 
 import copy
