@@ -44,19 +44,20 @@ class UsageError(ValueError):
 _RATIONAL = re.compile(r"-?[0-9]+(/[0-9]+)?")
 
 
-def parse_box(text):
-    """'a..b' with rationals a <= b ('-1/8..1/64') -> (Fraction(a), Fraction(b))."""
+def parse_box(text, what="--t"):
+    """'a..b' with rationals a <= b ('-1/8..1/64') -> (Fraction(a), Fraction(b)); ``what`` names the input in a
+    message (the option --t, or a file's parameter)."""
     parts = [p.strip() for p in text.split("..")]
     if len(parts) != 2 or not all(_RATIONAL.fullmatch(p) for p in parts):
-        raise UsageError(f"--t: cannot read {text[:40]!r} (use a..b with rationals p or p/q, e.g. -1/8..1/64)")
+        raise UsageError(f"{what}: cannot read {text[:40]!r} (use a..b with rationals p or p/q, e.g. -1/8..1/64)")
     if max(map(len, parts)) > 60:
-        raise UsageError("--t: an end of more than 60 characters")
+        raise UsageError(f"{what}: an end of more than 60 characters")
     try:
         a, b = (Fraction(p) for p in parts)
     except ZeroDivisionError:
-        raise UsageError(f"--t: cannot read {text[:40]!r} (a zero denominator)") from None
+        raise UsageError(f"{what}: cannot read {text[:40]!r} (a zero denominator)") from None
     if a > b:
-        raise UsageError(f"--t: empty box {text[:40]!r} ({a} > {b})")
+        raise UsageError(f"{what}: empty box {text[:40]!r} ({a} > {b})")
     return a, b
 
 
@@ -133,7 +134,7 @@ def family_file(text, data):
     t = fam.get("t")
     if not (isinstance(t, list) and len(t) == 2 and all(isinstance(x, str) for x in t)):
         raise UsageError(f"{path}: [family] t must be two rationals as strings, [\"a\", \"b\"]")
-    box = parse_box(f"{t[0]}..{t[1]}")
+    box = parse_box(f"{t[0]}..{t[1]}", f"{path}: [family] t")
     resolution = _resolution(fam.get("resolution", str(DEFAULT_RESOLUTION)))
     base = fam.get("base")
     if not isinstance(base, str) or not base:
@@ -165,7 +166,7 @@ def _box_file(path, data, fam):
         ends = fam.get(p)
         if not (isinstance(ends, list) and len(ends) == 2 and all(isinstance(x, str) for x in ends)):
             raise UsageError(f"{path}: [family] {p} must be two rationals as strings, [\"a\", \"b\"]")
-        box[p] = parse_box(f"{ends[0]}..{ends[1]}")
+        box[p] = parse_box(f"{ends[0]}..{ends[1]}", f"{path}: [family] {p}")
     depth = fam.get("depth", DEFAULT_DEPTH)
     if type(depth) is not int or not 0 <= depth <= MAX_DEPTH:
         raise UsageError(f"{path}: [family] depth must be an integer in 0..{MAX_DEPTH}")
@@ -194,10 +195,10 @@ def _parametric_file(path, data):
     try:
         if two:
             base, deltas, ends, depth = parametric_box(data)
-            box = {p: parse_box(f"{a}..{b}") for p, (a, b) in ends.items()}
+            box = {p: parse_box(f"{a}..{b}", f"{path}: [parameters] {p}") for p, (a, b) in ends.items()}
         else:
             base, delta, t, resolution = parametric_family(data)
-            box = parse_box(f"{t[0]}..{t[1]}")
+            box = parse_box(f"{t[0]}..{t[1]}", f"{path}: [parameters] t")
         scheme = scheme_from_data({**base, "name": base_name(name)}, f"{path} at t = 0")
     except ParameterError as exc:
         raise UsageError(f"{path}: {exc}") from None

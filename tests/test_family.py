@@ -207,7 +207,7 @@ def test_a_family_file_as_scheme(tmp_path):
     for edit, message in [(("weights = \"gamma\"", "weights = \"alpha\""), "[family] weights must be"),
                           (("mode = 2", "mode = 1"), "[family] mode must be an integer >= 2"),
                           (('t = ["-1/4", "1/32"]', 't = ["-1/4"]'), "[family] t must be two rationals"),
-                          (('t = ["-1/4", "1/32"]', 't = ["x", "1"]'), "--t: cannot read"),
+                          (('t = ["-1/4", "1/32"]', 't = ["x", "1"]'), "bad.toml: [family] t: cannot read"),
                           (("format = 1", "format = 2"), "a family file has format = 1"),
                           (("mode = 2", "mode = 2\nextra = 1"), "(unknown: ['extra'])"),
                           (('base = "novara-romani"', 'base = "nope"'), "nope.toml: cannot read scheme file")]:

@@ -429,3 +429,16 @@ def test_what_the_translation_leaves_to_the_scheme_reader():
     base, delta, _, _ = parametric_family(data)
     assert base["valence"]["general"]["beta"] == ["t", "0"] and set(delta) == {"gamma"}
 
+
+
+@pytest.mark.parametrize("old, new, message", [
+    ('u = ["-1/16", "1/16"]', 'u = ["1", "0"]', "f.toml: [parameters] u: empty box '1..0' (1 > 0)"),
+    ('t = ["-1/4", "1/32"]', 't = ["1/0", "1"]', "f.toml: [parameters] t: cannot read '1/0..1' (a zero denominator)"),
+])
+def test_a_bad_box_names_the_file_and_the_parameter(tmp_path, capsys, old, new, message):
+    from certify.cli import main
+    path = tmp_path / "f.toml"
+    path.write_text(TU.read_text().replace(old, new))
+    assert main(["--scheme", str(path), "--N", "9", "--out", str(tmp_path / "out")]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and err[0].endswith(message) and not (tmp_path / "out").exists()
