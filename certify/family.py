@@ -338,7 +338,8 @@ def classify(w0, w1, N):
         if not diff:
             continue
         if nu in (1, N - 1):
-            raise FamilyError(f"block {nu} moves with t (it carries 1/2 and the characteristic map)")
+            raise FamilyError(f"block {nu} moves with t (it carries 1/2 and the characteristic map): a Delta with a "
+                              "nu = +-1 part is not covered yet (docs/families.md); certify single t as ordinary schemes")
         if nu == 0 and any(b1.rows_not_summing_to_one() for b1 in b1s):
             raise FamilyError("block 0 moves so that a row does not sum to 1 (the constant eigenvector of 1)")
         pieces = dependency_pieces(b0)
