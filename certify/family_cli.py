@@ -262,6 +262,8 @@ def _parser():
     p.add_argument("--N", required=True, help="valences: a..b, a,b,c or a mix")
     p.add_argument("--max-depth", type=int, default=10, help="Condition 5.a's depth cap for the base scheme")
     p.add_argument("--json", action="store_true", help="one JSON object per valence instead of text")
+    p.add_argument("--table", choices=TABLE_FORMATS, default=None,
+                   help="one table of the valences instead of text: md, csv or tex (booktabs), for a paper")
     p.add_argument("--out", default=None, metavar="DIR",
                    help="write family certificates to DIR/families/<scheme>-mode<k>/NXXX.json (replayed first)")
     p.add_argument("--figure", default=None, metavar="FILE",
@@ -355,6 +357,56 @@ def _json(r):
     return out
 
 
+TABLE_FORMATS = ("md", "csv", "tex")
+
+
+def table_rows(results):
+    """(header, rows) of the results of this run, one row per valence, every cell a string: for one parameter
+    N, the certified t (exact ends, brackets for closed ends), the lower and the upper end (what happens
+    there, at which t); for a box N, the fractions of its area certified, failing and undecided (exact) and
+    the counts of sub-boxes.  A valence not analysed says why."""
+    if _boxed(results):
+        header = ["N", "certified", "failing", "undecided", "sub-boxes (certified / failing / undecided)"]
+        rows = []
+        for r in results:
+            if r.why:
+                rows.append([str(r.N), f"not analysed: {r.why}", "", "", ""])
+                continue
+            counts = " / ".join(str(sum(1 for *_, v in r.leaves if v == w)) for w in "cfu")
+            rows.append([str(r.N)] + [str(r.area(v)) for v in "cfu"] + [counts])
+        return header, rows
+    header, rows = ["N", "certified t", "lower end", "upper end"], []
+    for r in results:
+        if r.why:
+            rows.append([str(r.N), f"not analysed: {r.why}", "", ""])
+            continue
+        ends = [f"{r.ends[side][0]} at {_short(r.ends[side][1])}" if side in r.ends else "" for side in ("lower", "upper")]
+        if r.certified is None:
+            rows.append([str(r.N), "none"] + ends)
+            continue
+        lo, hi, lo_closed, hi_closed = r.certified
+        rows.append([str(r.N), f"{'[' if lo_closed else '('}{_short(lo)}, {_short(hi)}{']' if hi_closed else ')'}"] + ends)
+    return header, rows
+
+
+def render_table(results, fmt):
+    """The table of :func:`table_rows` as Markdown, CSV (the csv module's dialect) or a LaTeX booktabs tabular."""
+    import csv
+    import io
+    from .report import tex_escape
+    header, rows = table_rows(results)
+    if fmt == "csv":
+        buf = io.StringIO()
+        csv.writer(buf, lineterminator="\n").writerows([header] + rows)
+        return buf.getvalue()
+    if fmt == "tex":
+        lines = [r"\begin{tabular}{" + "l" * len(header) + "}", r"\toprule", " & ".join(map(tex_escape, header)) + r" \\",
+                 r"\midrule"] + [" & ".join(map(tex_escape, row)) + r" \\" for row in rows] + [r"\bottomrule", r"\end{tabular}"]
+        return "\n".join(lines) + "\n"
+    cell = lambda x: x.replace("\\", "\\\\").replace("|", "\\|")      # noqa: E731
+    return "\n".join("| " + " | ".join(map(cell, row)) + " |" for row in [header, ["---"] * len(header)] + rows) + "\n"
+
+
 def family_main(argv, out=None):
     from .cli import parse_valences
     from .model.scheme import SchemeError, load_scheme
@@ -379,10 +431,13 @@ def family_main(argv, out=None):
     except (UsageError, FamilyError, SchemeError, ValueError) as exc:
         print(f"certify: error: {exc}", file=sys.stderr)
         return 2
-    for r in results:
-        print(json.dumps(_json(r)) if args.json else r.line(), file=out)
-    if len(results) > 1 and not args.json and not _boxed(results):
-        print(_common_line(results), file=out)
+    if args.table is not None:
+        out.write(render_table(results, args.table))
+    else:
+        for r in results:
+            print(json.dumps(_json(r)) if args.json else r.line(), file=out)
+        if len(results) > 1 and not args.json and not _boxed(results):
+            print(_common_line(results), file=out)
     if args.figure is not None:
         from .family import approx_draw_family
         from .plot import drawn

@@ -568,3 +568,32 @@ def test_every_direction_without_a_nu_1_part_is_in_the_classes(name, N, c, gs, b
         assert {(i, j) for i in range(43) for j in range(43) if b0.entry(i, j) != b1.entry(i, j)} <= {(2, 1), (2, 2)}
     with pytest.raises(FamilyError, match="^block 1 moves with t"):
         classify(w0, delta_scheme(S, {"gamma": {"default": "cos(2*pi*(j-1)/N)"}}, 1).weights(N), N)
+
+
+def test_a_table_of_the_family_for_a_paper(capsys):
+    """certify family --table: one row per valence with the exact certified t and what bounds it (md), the
+    same as CSV, and a booktabs tabular with LaTeX's specials escaped (a valence not analysed says why)."""
+    from certify.family_cli import family_main
+    path = str(ROOT / "schemes" / "families" / "novara-romani-transfer.toml")
+    assert family_main(["--scheme", path, "--N", "5,6", "--table", "md"]) == 0
+    assert capsys.readouterr().out == (
+        "| N | certified t | lower end | upper end |\n| --- | --- | --- | --- |\n"
+        "| 5 | [-113/6400, 1/8] | a4 at -113/6400 | a0 at 497/3840 |\n"
+        "| 6 | [-113/7680, 497/4608) | a4 at -113/7680 | a0 at 497/4608 |\n")
+    assert family_main(["--scheme", path, "--N", "6", "--table", "csv"]) == 0
+    assert capsys.readouterr().out == "N,certified t,lower end,upper end\n6,\"[-113/7680, 497/4608)\",a4 at -113/7680,a0 at 497/4608\n"
+    assert family_main(["--scheme", "novara-romani", "--mode", "2", "--t=0..1/64", "--N", "4", "--table", "tex"]) == 1
+    tex = capsys.readouterr().out.splitlines()
+    assert tex[0] == r"\begin{tabular}{llll}" and tex[-1] == r"\end{tabular}"
+    assert tex[4] == r"4 & not analysed: the theorem needs 2 \textless{}= k \textless{} N/2 (k = 2, N = 4) &  &  \\"
+
+
+def test_a_table_of_a_box_family():
+    from certify.family_box import analyse_box
+    from certify.family_cli import family_file, family_data, render_table
+    path = str(ROOT / "schemes" / "families" / "novara-romani-tu.toml")
+    scheme, _, (name, deltas, _, _), box, _ = family_file(path, family_data(path))
+    r = analyse_box(scheme, deltas, box, 9, name=name, depth=6)
+    assert render_table([r], "csv") == ("N,certified,failing,undecided,sub-boxes (certified / failing / undecided)\n"
+                                        "9,323/1024,337/512,27/1024,128 / 83 / 108\n")
+    assert r.area("c") + r.area("f") + r.area("u") == 1
