@@ -87,7 +87,13 @@ def test_points_as_ordinary_schemes(t, certified):
         assert seg["verdict"] == "undecided" and r.certified[2]
     else:
         assert seg["verdict"] == ("certified" if certified else "fails")
-    res = certify_valence(delta_scheme(NR, MODES23, t), 9)
+    _as_ordinary_scheme(MODES23, t, 9, certified)
+
+
+def _as_ordinary_scheme(delta, t, N, certified):
+    """S + t Delta certified from scratch as an ordinary scheme, as ``certified`` says; when not, by
+    bounded_curvature_spectrum with C1's spectrum holding."""
+    res = certify_valence(delta_scheme(NR, delta, t), N)
     assert res.certified is certified
     if not certified:
         claims = {c["name"]: c["result"] for c in res.content["claims"]}
@@ -533,11 +539,7 @@ def test_the_transfer_interval_is_known_exactly(N):
 def test_transfer_points_as_ordinary_schemes(t, certified):
     """N = 5: the closed a4 end, an inner point; below the a4 end and the open a0 end are not certified, by
     bounded_curvature_spectrum with C1 holding, each as an ordinary scheme from scratch."""
-    res = certify_valence(delta_scheme(NR, TRANSFER, t), 5)
-    assert res.certified is certified
-    if not certified:
-        claims = {c["name"]: c["result"] for c in res.content["claims"]}
-        assert claims["bounded_curvature_spectrum"] is False and claims["c1_spectrum"] is True
+    _as_ordinary_scheme(TRANSFER, t, 5, certified)
 
 
 def test_a_transfer_certificate_without_block_0_is_refused():
