@@ -215,7 +215,8 @@ def _source(family, scheme, kind, box):
     for p, pair in ends.items():              # (two strings: checked by the translation)
         expect(tuple(_t(x, f"family: source box {p}") for x in pair) == tuple(box[p]),
                "family: the box is not the source file's")
-    expect(depth is None or (type(depth) is int and depth == family["depth"]), "family: the depth is not the source file's")
+    expect(depth is None or (type(depth) is int and depth == family["depth"]),
+           "family: the depth is not the source file's")
     expect(scheme.data == {**base, "name": base_name(family["name"])},
            "family: the base scheme is not the source file at t = 0")
 
