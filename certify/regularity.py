@@ -175,8 +175,13 @@ def inequality_matrix(lo, hi):
     lo = np.asarray(lo, dtype=np.int64)
     hi = np.asarray(hi, dtype=np.int64)
     _check_magnitude(lo, hi)
-    c_lo, c_hi, D_lo, D_hi, d_lo, d_hi = _quantities(lo, hi)
-    count = lo.shape[0]
+    return inequalities_of(*_quantities(lo, hi))
+
+
+def inequalities_of(c_lo, c_hi, D_lo, D_hi, d_lo, d_hi):
+    """ok[b, k] of :func:`inequality_matrix` from the interval bounds of c_m, Delta_m and delta_m (shared with
+    the polynomial nets of certify.regularity_t)."""
+    count = c_lo.shape[0]
     ok = np.empty((count, len(INEQUALITIES)), dtype=bool)
     ok[:, 0:5] = c_hi[:, 1:6] + c_hi[:, 0:5] < 4 * d_lo                 # (i), m = 0..4
     # (ii): num = 4 delta_{m+1} - (c_{m+2} + c_{m+1}), den = 4 Delta_m + (c_{m+1} + c_m)

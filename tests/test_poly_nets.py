@@ -38,3 +38,26 @@ def test_a_higher_coefficient_only_weakens_the_bounds():
         bump = [[rng.randint(-1000, 1000) for _ in range(6)] for _ in range(6)]
         if poly_net_passes([lo, bump], [hi, bump]):
             assert net_passes(lo, hi)
+
+
+def test_the_producers_polynomial_test_agrees_with_the_checkers():
+    """certify.regularity_t (numpy, the producer's) and certify.check.poly_nets (pure Python, the checker's)
+    decide the same on random polynomial nets (K = 3); their refinements (rows first or columns first, each
+    with its own rounding) differ by at most one unit."""
+    import numpy as np
+    from certify.regularity_t import poly_condition_5a, poly_refine
+    rng = random.Random(7)
+    nets = []
+    for _ in range(300):
+        lo0, hi0 = _net(rng)
+        extra = [[[rng.randint(-2 ** 14, 2 ** 14) for _ in range(6)] for _ in range(6)] for _ in range(2)]
+        nets.append(([lo0] + extra, [hi0] + [[[x + rng.randint(0, 3) for x in row] for row in e] for e in extra]))
+    lo = np.array([n[0] for n in nets], dtype=np.int64)
+    hi = np.array([n[1] for n in nets], dtype=np.int64)
+    mine = poly_condition_5a(lo, hi)
+    theirs = [poly_net_passes(a, b) for a, b in nets]
+    assert list(mine) == theirs and set(theirs) == {True, False}
+    c_lo, c_hi = poly_refine(lo[:5], hi[:5])
+    for b in range(5):
+        for c, (x, y) in enumerate(poly_refine_children(*nets[b])):
+            assert (abs(c_lo[4 * b + c] - np.array(x)) <= 1).all() and (abs(c_hi[4 * b + c] - np.array(y)) <= 1).all()
