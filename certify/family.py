@@ -102,6 +102,8 @@ class FamilyResult:
     delta: dict = dc_field(default=None, repr=False)    # affine: Delta, {family: {index: expression}}
     k3: list = dc_field(default=None, repr=False)       # affine: the moving K3 (Moving), by nu
     binding: dict = None             # affine: side -> the nu whose end bounds the certified t
+    charmap: tuple = dc_field(default=None, repr=False)  # affine, block 1 moving: the exact P(t) (model.charmap_t)
+    pieces: dict = dc_field(default_factory=dict, repr=False)   # step -> segments with Condition 5.a's pieces
     source: dict = dc_field(default=None, repr=False)   # affine: the [parameters] file S and Delta come from
 
     def line(self):
@@ -131,8 +133,16 @@ class FamilyResult:
         couplings = self.moved["couplings"]
         moved = (f"K3 moves in blocks {[m.nu for m in self.k3]}" if self.k3 else "no K3 moves") + \
             (f", only couplings between pieces in blocks {couplings}" if couplings else "")
-        if not self.k3:
+        if self.charmap is not None:
+            segs = segments(self)
+            unproven = ", ".join(f"[{g['from']}, {g['to']}]" for g in segs if g["verdict"] == "unproven")
+            moved += (f"; block 1 moves, and with it the characteristic map: Condition 5.a proven for every t on "
+                      f"{sum(g['verdict'] == 'certified' for g in segs)} pieces" +
+                      (f", not proven on {unproven}" if unproven else ""))
+        if not self.k3 and self.charmap is None:
             return f"{head}: certified for every t of the {box} ({moved}: no eigenvalue depends on t)"
+        if not self.k3:
+            return self._interval_line(head, box, moved)
         ends = "; ".join(f"{side} end {show_number(v)} (block {self.binding[side]}): {cond}, {_MEANING[cond]}"
                          for side, (cond, v) in self.ends.items())
         return self._interval_line(head, box, f"{moved}; {ends}")
@@ -319,14 +329,16 @@ def base_certificate(scheme, N, max_depth):
     return base.content, ""
 
 
-def classify(w0, w1, N):
+def classify(w0, w1, N, charmap=False):
     """Every block of S_1 = S + Delta against S's (exact): {nu: None (it moves only entries between pieces)
     or (i, piece, s) (also, or only, the diagonal entry (i, i) = C_nu of its piece K3, by s)} for the blocks
     that move; FamilyError for a block outside the two classes (module docstring): blocks 1, N - 1
     moving, block 0 moving with a row of S_1's not summing to 1, moving entries that join pieces, several
     entries inside pieces, or another entry inside one.
     ``w1`` may be a list (S + Delta_p for each parameter p of a box): then the classes are those of all the
-    blocks together (their joint graph) and s is the tuple of the moves, 0 for a parameter that leaves C_nu."""
+    blocks together (their joint graph) and s is the tuple of the moves, 0 for a parameter that leaves C_nu.
+    With ``charmap`` blocks 1 and N - 1 may move in the same classes (the characteristic map then moves:
+    Condition 5.a is proven for every t by :mod:`certify.regularity_t`)."""
     many = isinstance(w1, (list, tuple))
     w1s = list(w1) if many else [w1]
     F, C = w0.field, fourier_sums(w0, "gamma")
@@ -337,7 +349,7 @@ def classify(w0, w1, N):
                        if b0.entry(i, j) != b1.entry(i, j)})
         if not diff:
             continue
-        if nu in (1, N - 1):
+        if nu in (1, N - 1) and not charmap:
             raise FamilyError(f"block {nu} moves with t (it carries 1/2 and the characteristic map): a Delta with a "
                               "nu = +-1 part is not covered yet (docs/families.md); certify single t as ordinary schemes")
         if nu == 0 and any(b1.rows_not_summing_to_one() for b1 in b1s):
@@ -426,7 +438,13 @@ def analyse_affine(scheme, delta, box, N, max_depth=10, name="family", source=No
     w0, w1 = scheme.weights(N), delta_scheme(scheme, delta, 1).weights(N)
     check_direction(scheme, w0, w1, "Delta")
     out.base = base
-    moving = classify(w0, w1, N)
+    moving = classify(w0, w1, N, charmap=True)
+    if 1 in moving:
+        from .model.charmap_t import affine_half_eigenvector
+        try:
+            out.charmap = affine_half_eigenvector(fourier_block(w0, 1), fourier_block(w1, 1))
+        except ValueError as exc:
+            raise FamilyError(f"block 1 moves, but {exc}") from None
     F, C = w0.field, fourier_sums(w0, "gamma")
     out.k3 = [Moving(nu, i, piece, s, F.cos_turns(Fraction(nu, N)), C[nu])
               for nu, m in sorted(moving.items()) if m is not None for i, piece, s in [m]]
@@ -439,13 +457,52 @@ def analyse_affine(scheme, delta, box, N, max_depth=10, name="family", source=No
         m.ends = _t_ends(c_interval(m.c), m.C, m.s)
     if not out.k3:
         out.certified = (box[0], box[1], True, True)
-        return out
+        return _charmap_certified(out)
     distinct = list({(m.c, m.C, m.s): m for m in reversed(out.k3)}.values())[::-1]   # blocks nu, N - nu agree
     out.certified = _intersect([_clip(m.ends, box) for m in distinct])
     lower = max(distinct, key=lambda m: _Key(m.ends["lower"][1], m.ends["lower"][0] != "a4"))
     upper = min(distinct, key=lambda m: _Key(m.ends["upper"][1], m.ends["upper"][0] == "a4"))
     out.ends = {"lower": lower.ends["lower"], "upper": upper.ends["upper"]}
     out.binding = {"lower": lower.nu, "upper": upper.nu}
+    return _charmap_certified(out)
+
+
+CHARMAP_DEPTH = 14                      # quadtree levels of Condition 5.a on a t-piece
+CHARMAP_MIN_WIDTH = Fraction(1, 4096)   # the narrowest t-piece tried
+
+
+def _charmap_certified(r):
+    """For a family whose characteristic map moves: ``certified`` becomes the hull of the t-pieces on which
+    Condition 5.a is proven (:func:`segments`), when they are consecutive (else the first run of them)."""
+    if r.charmap is None or r.certified is None:
+        return r
+    runs = []
+    for seg in segments(r):
+        if seg["verdict"] == "certified" and runs and runs[-1][1] == seg["from"]:
+            runs[-1][1] = seg["to"]
+        elif seg["verdict"] == "certified":
+            runs.append([seg["from"], seg["to"]])
+    r.certified = (runs[0][0], runs[0][1], True, True) if runs else None
+    return r
+
+
+def _charmap_segments(r, segs):
+    """Each certified segment split into t-pieces of Condition 5.a (:func:`certify.regularity_t.charmap_pieces`):
+    a piece where every check's quadtree closes stays certified and records its ``scale`` and ``trees``; the
+    others are "unproven" (5.a not proven there; no claim); consecutive unproven pieces merge."""
+    from .regularity_t import charmap_pieces
+    out = []
+    for seg in segs:
+        if seg["verdict"] != "certified":
+            out.append(seg)
+            continue
+        for a, b, e, trees in charmap_pieces(r.charmap, r.N, seg["from"], seg["to"], CHARMAP_DEPTH, CHARMAP_MIN_WIDTH):
+            if trees is not None:
+                out.append({"from": a, "to": b, "verdict": "certified", "scale": e, "trees": trees})
+            elif out and out[-1]["verdict"] == "unproven":
+                out[-1]["to"] = b
+            else:
+                out.append({"from": a, "to": b, "verdict": "unproven"})
     return out
 
 
@@ -550,6 +607,15 @@ def segments(r, step=DEFAULT_RESOLUTION):
     of the segment), "fails" (bounded_curvature_spectrum fails for every t), "undecided" (at most ``step``
     wide, around an end of the theorem's interval).  A failing segment names a ``witness``: an admissible t
     on the other side of the gap (the admissible t form an interval, so every t of the segment is not)."""
+    if r.charmap is not None:
+        if step not in r.pieces:
+            r.pieces[step] = _charmap_segments(r, _spectral_segments(r, step))
+        return [dict(seg) for seg in r.pieces[step]]
+    return _spectral_segments(r, step)
+
+
+def _spectral_segments(r, step):
+    """:func:`segments` from the spectrum alone (the moving K3)."""
     a, b = r.box
     if r.family == "beta" or (r.family == "affine" and not r.k3):
         return [{"from": a, "to": b, "verdict": "certified"}]
@@ -590,7 +656,8 @@ def family_certificate(r, step=DEFAULT_RESOLUTION):
         "schema": SCHEMA, "tool": {"name": "certify", "version": __version__},
         "family": family,
         "N": r.N, "base": r.base, "moved": moved,
-        "segments": [{**{k: str(v) for k, v in seg.items() if k != "verdict"}, "verdict": seg["verdict"]}
+        "segments": [{**{k: (v if k in ("scale", "trees") else str(v)) for k, v in seg.items() if k != "verdict"},
+                      "verdict": seg["verdict"]}
                      for seg in segs],
     }
 

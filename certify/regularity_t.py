@@ -43,3 +43,87 @@ def poly_refine(lo, hi):
     c_lo, c_hi = refine(lo.reshape(count * K, 6, 6), hi.reshape(count * K, 6, 6))      # (4 count K, 6, 6)
     order = lambda x: x.reshape(count, K, 4, 6, 6).transpose(0, 2, 1, 3, 4).reshape(4 * count, K, 6, 6)  # noqa: E731
     return order(c_lo), order(c_hi)
+
+
+# ------------------------------------------------------------------ nets of a t-interval and their quadtrees
+
+def poly_initial_nets(coeffs, P=44, prec=160):
+    """int64 (24, DEGREE + 1, 6, 6) lo, hi on the grid 2^-P enclosing the exact tau-coefficients ``coeffs``
+    (:func:`certify.model.charmap_t.tau_nets`): Arb enclosures rounded outward (floor / ceiling)."""
+    from .model.charmap_t import DEGREE
+    from .model.nets import CHECKS, layout
+    from .regularity import _scaled_bounds
+    table = {}
+    for key, cs in coeffs.items():
+        balls = [c.to_acb(prec) for c in cs]
+        for coord in ("x", "y"):
+            table[(key, coord)] = [(0, 0) if key[1] == 0 else _scaled_bounds(b.real if coord == "x" else b.imag, P)[0:4:3]
+                                   for b in balls]
+    lo = np.empty((len(CHECKS), DEGREE + 1, 6, 6), dtype=np.int64)
+    hi = np.empty((len(CHECKS), DEGREE + 1, 6, 6), dtype=np.int64)
+    for q, ((a, b), coord) in enumerate(CHECKS):
+        for m, row in enumerate(layout(a, b)):
+            for n, key in enumerate(row):
+                for j, (x, y) in enumerate(table[(key, coord)]):
+                    lo[q, j, m, n], hi[q, j, m, n] = x, y
+    _check_magnitude(lo, hi)
+    return lo, hi
+
+
+def poly_tree(lo, hi, max_depth):
+    """(closed, preorder tree of '0' / '1' / 'x', leaves) of one check's polynomial net (K, 6, 6): '0' a leaf
+    where :func:`poly_condition_5a` holds, '1' refined, 'x' a leaf that fails at ``max_depth`` (the search
+    stops there)."""
+    out, leaves = [], 0
+
+    def walk(l, h, depth):
+        nonlocal leaves
+        if poly_condition_5a(l[None], h[None])[0]:
+            out.append("0")
+            leaves += 1
+            return True
+        if depth == max_depth:
+            out.append("x")
+            leaves += 1
+            return False
+        out.append("1")
+        c_lo, c_hi = poly_refine(l[None], h[None])
+        return all(walk(c_lo[c], c_hi[c], depth + 1) for c in range(4))
+    closed = walk(lo, hi, 0)
+    return closed, "".join(out), leaves
+
+
+def scale_exponent(coeffs):
+    """e with every |coefficient| < 2^e / 2 (from floats: a guide for the scale, any e is sound)."""
+    import math
+    biggest = max((abs(complex(c.to_acb(53).real.mid()) + 1j * float(c.to_acb(53).imag.mid()))
+                   for cs in coeffs.values() for c in cs), default=1.0)
+    return max(0, math.ceil(math.log2(biggest)) + 2) if biggest > 0 else 0
+
+
+def charmap_pieces(P, N, lo_t, hi_t, max_depth=12, min_width=None):
+    """Condition 5.a for every t of [lo_t, hi_t], piece by piece: bisection until every check's quadtree
+    closes on a piece (or the piece is min_width wide).  Returns [(a, b, scale_exp, trees or None)] in order
+    of t; trees (24 strings) where 5.a is proven on [a, b], None where it is not."""
+    from fractions import Fraction
+    from .model.charmap_t import tau_nets
+    min_width = Fraction(1, 1 << 12) if min_width is None else Fraction(min_width)
+    stack, out = [(Fraction(lo_t), Fraction(hi_t))], []
+    while stack:
+        a, b = stack.pop()
+        e = scale_exponent(tau_nets(P, N, a, b - a, 0))
+        lo, hi = poly_initial_nets(tau_nets(P, N, a, b - a, e))
+        trees = []
+        for q in range(lo.shape[0]):
+            closed, tree, _ = poly_tree(lo[q], hi[q], max_depth)
+            if not closed:
+                break
+            trees.append(tree)
+        if len(trees) == lo.shape[0]:
+            out.append((a, b, e, trees))
+        elif b - a <= min_width:
+            out.append((a, b, e, None))
+        else:
+            m = (a + b) / 2
+            stack += [(m, b), (a, m)]
+    return sorted(out, key=lambda p: p[0])

@@ -231,7 +231,7 @@ LONG = "s" * 70
     (_mov("s", "0"), "moved: s must be > 0"),
     (_mov("s", "1/2"), "moved: the blocks move block 2: K3 entry (2, 2) of [2, 4, 5, 6] by 7/2; block 5: K3 entry (2, 2) of [2, 4, 5, 6] by 7/2, not the recorded entry (2, 2) of [2, 4, 5, 6] of blocks 2, 5 by 1/2"),
     (lambda c: c.__setitem__("segments", "x"), "segments: expected a list, found str"),
-    (lambda c: c.__setitem__("segments", c["segments"] * 4), "segments: 20 entries exceed the limit 16"),
+    (lambda c: c.__setitem__("segments", c["segments"] * 13), "segments: 65 entries exceed the limit 64"),
     (_seg(2, "verdict", "maybe"), "segment 2 verdict: 'maybe' is not one of ['certified', 'fails', 'undecided']"),
     (lambda c: c["segments"].__setitem__(2, []), "segment 2: expected an object, found list"),
     (lambda c: c["segments"][2].pop("to"), "segment 2: missing 'to'"),

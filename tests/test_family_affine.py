@@ -110,7 +110,6 @@ def test_couplings_only_and_a_block_that_vanishes():
 
 
 @pytest.mark.parametrize("delta, message", [
-    ({"gamma": {"default": "cos(2*pi*(j-1)/N)"}}, "block 1 moves with t"),
     ({"gamma": {"default": "1"}}, "B_0 + C_0"),
     ({"gamma": {"default": "cos(2*pi*2*(j-1)/N)", "2": "0"}}, "not real and reflection-symmetric"),
     ({"gamma": {"default": "cos(2*pi*2*j/N)"}}, "not real and reflection-symmetric"),
@@ -444,10 +443,10 @@ def test_the_producer_checks_a_mode_by_the_classification(monkeypatch, family, m
 
 
 def test_a_family_file_outside_the_classes_is_a_one_line_error(tmp_path, capsys):
-    """certify --scheme FILE with a Delta that moves block 1, or too long an expression: exit 2, one line
+    """certify --scheme FILE with a Delta that changes Condition 1, or too long an expression: exit 2, one line
     (a FamilyError of the analysis is the command's error, not a traceback), nothing written."""
     from certify.cli import main
-    for delta, message in (('"cos(2*pi*(j-1)/N)"', "block 1 moves with t (it carries 1/2 and the characteristic map)"),
+    for delta, message in (('"1"', "Delta changes B_0 + C_0 (Condition 1)"),
                            ('"' + "(" * 250 + "1" + ")" * 250 + '"', "entries are strings")):
         path = tmp_path / "f.toml"
         path.write_text(f'format = 1\nname = "f"\n[family]\nbase = "novara-romani"\nt = ["0", "1/64"]\n'

@@ -48,6 +48,8 @@ from fractions import Fraction
 
 from ..model.blocks import dependency_pieces, fourier_block, fourier_sums
 from ..model.canonical import content_hash
+from ..model.charmap_t import DEGREE, affine_half_eigenvector, source_factor, tau_nets
+from ..model.nets import CHECKS, net_layout
 from ..model.family import AFFINE, AFFINE_BOX, KINDS, PARAMETERS, ModeError, delta_definition, deltas_definition, mode_definition
 from ..model.parametric import ParameterError, base_name, parametric_box, parametric_family
 from ..model.scheme import NAME_PATTERN, SchemeError, scheme_from_data
@@ -55,6 +57,8 @@ from .decode import array, integer, mapping, rational, string
 from .envelope import read_document
 from .errors import CheckFailure, expect
 from .intervals import sign
+from .poly_nets import poly_net_passes, poly_refine_children
+from .replay_regularity import MAX_TREE_CHARS, grid_interval, replay_tree
 from .replay_spectrum import charpoly_exact
 from .replay_threshold import hurwitz_cC
 
@@ -65,7 +69,8 @@ KEYS = ("schema", "tool", "family", "N", "base", "moved", "segments")
 BOX_KEYS = ("schema", "tool", "family", "N", "base", "moved", "tree", "fails")     # kind affine-box
 MAX_BOX_DEPTH = 10            # levels of an affine-box quadtree (certify.family_box.MAX_DEPTH)
 VERDICTS = ("certified", "fails", "undecided")
-MAX_SEGMENTS = 16
+UNPROVEN = "unproven"            # a segment where Condition 5.a is not proven (the characteristic map moves)
+MAX_SEGMENTS = 64
 MAX_RATIONAL = 200            # characters of a recorded rational t
 
 
@@ -315,21 +320,29 @@ def _ok(conds, c, C, where):
     return all(_sign(_value(P, c, C), f"condition {name} at {where}") > 0 for name, P in conds.items())
 
 
-def _segments(content, box, resolution, conds, moving):
-    """Step 6: the recorded segments, consecutive from a to b, each verdict proven; returns them."""
+def _segments(content, box, resolution, conds, moving, charmap=None):
+    """Step 6: the recorded segments, consecutive from a to b, each verdict proven; returns them.  With
+    ``charmap`` (block 1 moves, :func:`_charmap`) a certified segment also records its Condition 5.a
+    (``scale``, ``trees``), replayed for every t of it, and a segment may be "unproven" (no claim)."""
     a, b = box
     recs = array(content["segments"], "segments", max_len=MAX_SEGMENTS)
     expect(len(recs) > 0, "segments: none recorded")
     out, at = [], a
     for n, seg in enumerate(recs):
         what = f"segment {n}"
-        verdict = string(mapping(seg, what, ("from", "to", "verdict"))["verdict"], f"{what} verdict", VERDICTS)
-        _keys(seg, ("from", "to", "verdict") + (("witness",) if verdict == "fails" else ()), what)
+        verdict = string(mapping(seg, what, ("from", "to", "verdict"))["verdict"], f"{what} verdict",
+                         VERDICTS + ((UNPROVEN,) if charmap else ()))
+        extra = ("witness",) if verdict == "fails" else ("scale", "trees") if verdict == "certified" and charmap else ()
+        _keys(seg, ("from", "to", "verdict") + extra, what)
         p, q = _t(seg["from"], f"{what} from"), _t(seg["to"], f"{what} to")
         expect(p == at and p <= q, f"{what}: [{p}, {q}] does not continue the segments at {at}")
         if verdict == "certified":
             expect(_admissible(conds, moving, p) and _admissible(conds, moving, q),
                    f"{what}: not admissible at an end")
+            if charmap:
+                charmap(p, q, seg["scale"], seg["trees"], what)
+        elif verdict == UNPROVEN:
+            pass                                         # Condition 5.a not proven there: it claims nothing
         elif verdict == "fails":
             w = _t(seg["witness"], f"{what} witness")
             expect(not p <= w <= q and _admissible(conds, moving, w),
@@ -357,7 +370,7 @@ class _Support:
         return len(self.support)
 
 
-def _classify(w0, w1, N):
+def _classify(w0, w1, N, charmap_ok=False):
     """Step 3 of an affine family: every block of S_1 against S's, exactly. A block that moves is not 1 or N - 1
     (they carry 1/2 and the characteristic map), nor 0 unless every row of S_1's block 0 sums to 1 (so does
     every block_0(t), affine in t: the constant eigenvector of 1); its moving entries leave the pieces of S's
@@ -374,7 +387,7 @@ def _classify(w0, w1, N):
         moving = sorted({(r, q) for b1 in b1s for r in range(43) for q in range(43) if b1.entry(r, q) != b0.entry(r, q)})
         if not moving:
             continue
-        expect(nu not in (1, N - 1), f"block {nu} moves with t")
+        expect(charmap_ok or nu not in (1, N - 1), f"block {nu} moves with t")
         expect(nu != 0 or not any(b1.rows_not_summing_to_one() for b1 in b1s),
                "block 0: a row of S_1's does not sum to 1")
         pieces = dependency_pieces(b0)
@@ -412,18 +425,63 @@ def _affine(content, scheme, w0, w1, N, name, box, resolution):
     (:func:`_classify`); S_t is then S except for the moving K3, so the segments are replayed with every
     moving K3 at once (the admissible t are an intersection of intervals, one interval: a failing segment's
     witness and end decide it as for one piece); without a moving K3, one certified segment, the box."""
-    moving = _recorded_moves(content, w0, w1, N, _read_k3)
-    return FamilyCheck(scheme.name, AFFINE, name, N, _moving_segments(content, box, resolution, moving), folder=name,
-                       delta=content["family"]["delta"], from_source="source" in content["family"])
+    moving = _recorded_moves(content, w0, w1, N, _read_k3, charmap_ok=True)
+    charmap = _charmap(w0, w1, N) if _moves(w0, w1, 1) else None
+    return FamilyCheck(scheme.name, AFFINE, name, N, _moving_segments(content, box, resolution, moving, charmap),
+                       folder=name, delta=content["family"]["delta"], from_source="source" in content["family"])
 
 
-def _recorded_moves(content, w0, w1, N, read_k3):
+def _moves(w0, w1, nu):
+    """Whether block nu of S_1 differs from S's, entry by entry."""
+    b0, b1 = fourier_block(w0, nu), fourier_block(w1, nu)
+    return any(x != y for r0, r1 in zip(b0.rows, b1.rows) for x, y in zip(r0, r1))
+
+
+def _charmap(w0, w1, N):
+    """Block 1 moves (blocks 1 and N - 1 in the classes of :func:`_classify`): the eigenvector of 1/2 along the
+    family is P(t) / P_37(t), P of degree 2 with (B0 + t D) P(t) = P(t) / 2 checked exactly
+    (:func:`certify.model.charmap_t.affine_half_eigenvector`), its source component 1 + delta t.  Returns the
+    replay of a certified segment [p, q]: P_s has no root on it (so P(t) != 0: an eigenvector; 1/2 is simple
+    where every moving K3 is admissible, its roots below 1/4), and every recorded tree of the 24 checks,
+    all of its leaves passing, is followed on the exact nets of 2^-scale omega^k P_idx(t) conj(P_37(t)),
+    t = p + (q - p) tau, as polynomials in tau (:mod:`certify.check.poly_nets`): Condition 5.a for every t of
+    [p, q] (a zero P_37(t) would make every net 0 there, which no leaf passes)."""
+    try:
+        P = affine_half_eigenvector(fourier_block(w0, 1), fourier_block(w1, 1))
+    except ValueError as exc:
+        raise CheckFailure(f"block 1 moves, but {exc}") from None
+    p0, p1, p2 = source_factor(P)
+    expect(p0 == p0.field.one and p2.is_zero(), "block 1: the source component of P is not 1 + delta t")
+
+    def replay(p, q, scale, trees, what):
+        if p1 == p1.conj():                              # a real delta: 1 + delta t keeps one strict sign on [p, q]
+            ends = {_sign(p1 * p + 1, f"{what}: P_s"), _sign(p1 * q + 1, f"{what}: P_s")}
+            expect(ends in ({1}, {-1}), f"{what}: the eigenvector P(t) vanishes on the segment")
+        e = integer(scale, f"{what} scale", -64, 64)
+        recs = array(trees, f"{what} trees", length=len(CHECKS))
+        coeffs = tau_nets(P, N, p, q - p, e)
+        grid = {}
+        for n, ((a, b), coord) in enumerate(CHECKS):
+            tree = string(recs[n], f"{what} trees[{n}]", max_len=MAX_TREE_CHARS, alphabet="01")
+            lo = [[[0] * 6 for _ in range(6)] for _ in range(DEGREE + 1)]
+            hi = [[[0] * 6 for _ in range(6)] for _ in range(DEGREE + 1)]
+            for m, row in enumerate(net_layout(a, b)):
+                for col, key in enumerate(row):
+                    if (key, coord) not in grid:
+                        grid[(key, coord)] = [grid_interval(c, coord) for c in coeffs[key]]
+                    for j, (x, y) in enumerate(grid[(key, coord)]):
+                        lo[j][m][col], hi[j][m][col] = x, y
+            replay_tree(tree, lo, hi, poly_net_passes, poly_refine_children, f"{what}: Condition 5.a, check {n}")
+    return replay
+
+
+def _recorded_moves(content, w0, w1, N, read_k3, charmap_ok=False):
     """Step 3 of an affine family (one S_1, or a list for a box): the recorded ``moved`` (``k3`` read by
     ``read_k3``, ``couplings``) must be exactly the classification of every block (:func:`_classify`);
     returns the moving K3 as (c, C0, s)."""
     moved = content["moved"]
     _keys(moved, ("k3", "couplings"), "moved")
-    k3, couplings = _classify(w0, w1, N)
+    k3, couplings = _classify(w0, w1, N, charmap_ok)
     recorded = [read_k3(x, f"moved: k3[{n}]") for n, x in enumerate(array(moved["k3"], "moved: k3", max_len=N))]
     expect(recorded == [(nu, i, piece, s) for nu, i, piece, s, _, _ in k3],
            "moved: the recorded moving K3 are not the blocks' (nu, entry, piece, s)")
@@ -515,11 +573,14 @@ def verify_family_content(content):
     return FamilyCheck(scheme.name, family, k, N, _moving_segments(content, box, resolution, moving))
 
 
-def _moving_segments(content, box, resolution, moving):
+def _moving_segments(content, box, resolution, moving, charmap=None):
     """Steps 5-6 for the moving K3 (c, C0, s) of a family; without any, the box as one certified segment
-    (no eigenvalue depends on t), which the record must say."""
+    (no eigenvalue depends on t), which the record must say, unless the characteristic map moves
+    (``charmap``): then the segments are certified (with their Condition 5.a) or unproven."""
     if moving:
-        return _segments(content, box, resolution, *_conditions(moving))
+        return _segments(content, box, resolution, *_conditions(moving), charmap)
+    if charmap:
+        return _segments(content, box, resolution, None, [], charmap)
     segs = array(content["segments"], "segments", length=1)
     _keys(segs[0], ("from", "to", "verdict"), "segment 0")
     expect([segs[0]["from"], segs[0]["to"], segs[0]["verdict"]] == [str(box[0]), str(box[1]), "certified"],

@@ -50,7 +50,7 @@ from .errors import CheckFailure
 from .intervals import enclose_ints, zeta_grid
 
 __all__ = ["REPLAY_REGULARITY", "Q_BITS", "MAX_TREE_CHARS", "MAX_TREES_CHARS", "MAX_TREE_DEPTH", "MAX_NET_BITS",
-           "net_passes", "refine_children"]
+           "net_passes", "refine_children", "grid_interval", "replay_tree"]
 
 Q_BITS = 64
 MAX_TREE_CHARS = 1 << 20     # characters of one recorded quadtree (genuine ones: under 3,000 at N <= 50,
@@ -279,9 +279,12 @@ def _check_recorded_net(P, rec_lo, rec_hi, value, part, lo, hi, label):
                 _fail(f"{_C5}: {label}: the recorded initial net does not enclose entry ({m},{n})")
 
 
-def _walk(tree, lo, hi, max_depth=MAX_TREE_DEPTH):
+def _walk(tree, lo, hi, max_depth=MAX_TREE_DEPTH, passes=None, refine=None):
     """Follow a preorder quadtree string; returns (all leaves '0' verified, depth, leaves).
-    A node '1' at depth ``max_depth`` is refused before it is refined."""
+    A node '1' at depth ``max_depth`` is refused before it is refined.  ``passes`` and ``refine`` (default
+    :func:`net_passes`, :func:`refine_children`) are the leaf test and the refinement (polynomial nets:
+    :mod:`certify.check.poly_nets`)."""
+    passes, refine = passes or net_passes, refine or refine_children
     pos, passed, depth, leaves = 0, True, 0, 0
     stack = [(lo, hi, 0)]
     while stack:
@@ -293,7 +296,7 @@ def _walk(tree, lo, hi, max_depth=MAX_TREE_DEPTH):
         if symbol == "1":
             if d >= max_depth:
                 raise _Failure(f"the quadtree is deeper than {max_depth}")
-            children = refine_children(lo, hi)
+            children = refine(lo, hi)
             stack.extend((c_lo, c_hi, d + 1) for c_lo, c_hi in reversed(children))
             continue
         if symbol not in "0x":
@@ -302,7 +305,7 @@ def _walk(tree, lo, hi, max_depth=MAX_TREE_DEPTH):
         depth = max(depth, d)
         if symbol == "x":
             passed = False
-        elif not net_passes(lo, hi):
+        elif not passes(lo, hi):
             raise _Failure(f"a leaf marked as passing (depth {d}) fails Condition 5.a")
     if pos != len(tree):
         raise _Failure("the quadtree string continues after its root is complete")
@@ -481,3 +484,18 @@ REPLAY_REGULARITY = {
     "eigenvector": replay_eigenvector,
     "condition_5a": replay_condition_5a,
 }
+
+
+def grid_interval(value, coord):
+    """[floor(2^Q_BITS t), ceil(2^Q_BITS t)] for t = Re (coord "x") or Im ("y") of an exact number, or a
+    CheckFailure at the precision cap (:func:`_grid_interval`)."""
+    return _grid_interval(value, coord)
+
+
+def replay_tree(tree, lo, hi, passes, refine, what):
+    """:func:`_walk` with the given leaf test and refinement; (passed, depth, leaves), each failure a
+    CheckFailure naming ``what``."""
+    try:
+        return _walk(tree, lo, hi, passes=passes, refine=refine)
+    except _Failure as exc:
+        _fail(f"{what}: {exc}")

@@ -23,9 +23,12 @@ from fractions import Fraction
 from .blocks import Block
 from .linalg import exact_rref, half_eigenvector
 from .poly import dot
+from .nets import V37
 from .topology import INDEX
 
-__all__ = ["affine_half_eigenvector", "block_at", "SAMPLES"]
+__all__ = ["affine_half_eigenvector", "block_at", "SAMPLES", "DEGREE", "tau_nets", "source_factor"]
+
+DEGREE = 4        # the degree in t of omega^k P_idx(t) conj(P_37(t))
 
 SAMPLES = (Fraction(0), Fraction(1, 16), Fraction(-1, 16), Fraction(1, 32))   # where w(t) is computed
 
@@ -67,7 +70,7 @@ def affine_half_eigenvector(b0, b1):
         raise ValueError("no simple eigenvalue 1/2 with w_s != 0 at a sample t")
     delta = _delta(ws, F)
     vals = [[x * (F.one + delta * F(t)) for x in w] for w, t in zip(ws, SAMPLES)]      # P at the samples
-    (t0, t1, t2, _), P = SAMPLES, []
+    _, t1, t2, _ = SAMPLES                                           # SAMPLES[0] = 0
     # Lagrange interpolation through the first three samples (t0 = 0): P(t) = P0 + P1 t + P2 t^2
     P0 = vals[0]
     a, b = F(t1), F(t2)
@@ -95,3 +98,44 @@ def _check_identity(b0, b1, P):
         lhs = [x + y for x, y in zip(_apply(b0, left), _apply(D, right))]
         if lhs != [x * half for x in left]:
             raise ValueError(f"(B0 + t D) P(t) = P(t)/2 fails at t^{k}: the eigenvector is not quadratic in t")
+
+
+def _mul(p, q, F):
+    out = [F.zero] * (len(p) + len(q) - 1)
+    for i, x in enumerate(p):
+        for j, y in enumerate(q):
+            out[i + j] = out[i + j] + x * y
+    return out
+
+
+def _taylor(c, a, w, F):
+    """The coefficients in tau of sum_k c_k (a + w tau)^k (a, w rationals), exactly."""
+    from math import comb
+    return [sum((c[k] * F(comb(k, j) * a ** (k - j) * w ** j) for k in range(j, len(c))), F.zero)
+            for j in range(len(c))]
+
+
+def tau_nets(P, N, a, w, scale_exp):
+    """{(k, idx): [c_0, ..., c_DEGREE]}: for every net key of :func:`certify.model.nets.net_keys` (sector
+    offset k, index idx; the centre 0), the exact coefficients in tau of
+    2^-scale_exp omega^k P_idx(t) conj(P_37(t)) at t = a + w tau (a, w rationals, t real; omega = zeta_N).
+    By the positive factor 2^-scale_exp |P_37(t)|^-2 these are the normalised characteristic mesh's points,
+    whose x and y parts are the nets of Condition 5.a (invariant under a positive factor)."""
+    from .nets import net_keys
+    F = P[0][0].field
+    conj37 = [p[V37].conj() for p in P]
+    scale = F(Fraction(1, 2) ** scale_exp) if scale_exp >= 0 else F(2 ** -scale_exp)
+    out = {}
+    for k, idx in net_keys():
+        if idx == 0:
+            out[(k, idx)] = [F.zero] * (DEGREE + 1)
+            continue
+        rot = F.zeta(F.M // N * k) * scale
+        out[(k, idx)] = _taylor(_mul([rot * p[idx] for p in P], conj37, F), Fraction(a), Fraction(w), F)
+    return out
+
+
+def source_factor(P):
+    """(P0_s, P1_s, P2_s) at the source point s = (1, 0): the component that is 1 + delta t."""
+    s = INDEX[(1, 0)]
+    return tuple(p[s] for p in P)
