@@ -39,9 +39,11 @@ eigenvector of 1, whose piece, like the pieces of 1/4, lies outside K3; K3 of bl
 c = 1), and A_nu, B_0 + C_0 (Conditions 1-3) must not change; S_t is certified exactly on the intersection
 of the gamma theorem's intervals of the moving K3 (at c = cos(2 pi nu/N), nu = 0 included).  The family
 certificate (:func:`family_certificate`, schema ``certify-family/1``) is replayed by
-:mod:`certify.check.replay_family`; two parameters on a box: :mod:`certify.family_box`.  Not yet: a Delta
-with a nu = +-1 part (it moves the characteristic map; docs/families.md), more than two parameters (alpha
-cannot move: Conditions 1-3 fix every A_nu).
+:mod:`certify.check.replay_family`; two parameters on a box: :mod:`certify.family_box`.  A Delta with a
+nu = +-1 part moves block 1 and the characteristic map: then Condition 5.a is proven for every t of each
+t-piece on nets polynomial in t (:func:`_charmap_segments`, :mod:`certify.regularity_t`, with the exact
+eigenvector of :mod:`certify.model.charmap_t`); not yet the Jacobian route over t, nor more than two
+parameters (alpha cannot move: Conditions 1-3 fix every A_nu).
 """
 
 from dataclasses import dataclass, field as dc_field
@@ -350,8 +352,8 @@ def classify(w0, w1, N, charmap=False):
         if not diff:
             continue
         if nu in (1, N - 1) and not charmap:
-            raise FamilyError(f"block {nu} moves with t (it carries 1/2 and the characteristic map): a Delta with a "
-                              "nu = +-1 part is not covered yet (docs/families.md); certify single t as ordinary schemes")
+            raise FamilyError(f"block {nu} moves with t (it carries 1/2 and the characteristic map): a two-parameter "
+                              "box whose Delta has a nu = +-1 part is not covered yet; use one parameter")
         if nu == 0 and any(b1.rows_not_summing_to_one() for b1 in b1s):
             raise FamilyError("block 0 moves so that a row does not sum to 1 (the constant eigenvector of 1)")
         pieces = dependency_pieces(b0)

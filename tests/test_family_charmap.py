@@ -33,6 +33,7 @@ def test_the_certified_t_of_the_mode_1_family():
     assert [s["verdict"] for s in segs] == ["certified", "undecided", "fails"] and len(segs[0]["trees"]) == 24
     got = RF.verify_family_content(_content())
     assert [v for _, _, v in got.segments] == ["certified", "undecided", "fails"]
+    assert "the characteristic map moves: Condition 5.a replayed on 1 t-pieces) N=7: certified [-1/64, " in got.line()
     assert "block 1 moves, and with it the characteristic map: Condition 5.a proven for every t on 1 pieces" in r.line()
 
 

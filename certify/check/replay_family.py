@@ -77,14 +77,17 @@ MAX_RATIONAL = 200            # characters of a recorded rational t
 class FamilyCheck:
     """A family certificate that replays: scheme, weights moved, mode, N and the verified segments."""
 
-    def __init__(self, name, family, k, N, segments, folder=None, delta=None, from_source=False):
+    def __init__(self, name, family, k, N, segments, folder=None, delta=None, from_source=False, charmap=False):
         self.name, self.family, self.k, self.N, self.segments = name, family, k, N, segments
+        self.charmap = charmap               # block 1 moves: each certified segment's Condition 5.a replayed
         self.folder = folder or (f"{name}-mode{k}" if family == "gamma" else f"{name}-{family}-mode{k}")
         self.delta_sha256 = None if delta is None else content_hash(delta)   # what an affine family's name stands for
         self.from_source = from_source
 
     def _source(self):
-        return ", translated from its [parameters] file" if self.from_source else ""
+        moved = (f", the characteristic map moves: Condition 5.a replayed on "
+                 f"{sum(v == 'certified' for _, _, v in self.segments)} t-pieces") if self.charmap else ""
+        return moved + (", translated from its [parameters] file" if self.from_source else "")
 
     def line(self):
         if self.family == AFFINE_BOX:
@@ -428,7 +431,8 @@ def _affine(content, scheme, w0, w1, N, name, box, resolution):
     moving = _recorded_moves(content, w0, w1, N, _read_k3, charmap_ok=True)
     charmap = _charmap(w0, w1, N) if _moves(w0, w1, 1) else None
     return FamilyCheck(scheme.name, AFFINE, name, N, _moving_segments(content, box, resolution, moving, charmap),
-                       folder=name, delta=content["family"]["delta"], from_source="source" in content["family"])
+                       folder=name, delta=content["family"]["delta"], from_source="source" in content["family"],
+                       charmap=charmap is not None)
 
 
 def _moves(w0, w1, nu):
