@@ -1,5 +1,6 @@
 """Condition 5.a on nets that are polynomials in tau in [0, 1] (issue 11, nu = +-1 directions; the producer's
-side, numpy int64, independent of certify.check.poly_nets).  WORK IN PROGRESS (branch wip/nu1-charmap).
+side, numpy int64, independent of certify.check.poly_nets; used by certify.family for families whose block 1
+moves).
 
 Nets are int64 arrays (count, K, 6, 6) of coefficient boxes, z(tau) = sum_k z_k tau^k.  Every quantity of
 Condition 5.a is a linear form of the net; its per-coefficient interval bounds are those of

@@ -92,3 +92,44 @@ def test_the_records_of_a_moving_characteristic_map_are_refused_elsewhere():
     seg.pop("scale"), seg.pop("trees")
     seg["verdict"] = "unproven"
     assert family_refusal(content).startswith("segment 0 verdict: 'unproven' is not one of")
+
+
+def test_swapped_x_and_y_trees_are_refused():
+    """Patch 4's x-check needs a deeper tree than its y-check, which passes at the root: swapped, the x-check
+    fails (each coordinate has its own nets)."""
+    content = _content()
+    trees = content["segments"][0]["trees"]
+    assert len(trees[8]) > 1 and trees[9] == "0"
+    trees[8], trees[9] = trees[9], trees[8]
+    assert family_refusal(content).startswith("segment 0: Condition 5.a, check 8: a leaf marked as passing (depth 0)")
+
+
+def test_the_nets_of_a_segment_are_its_own(monkeypatch):
+    """The checker forms the polynomial nets of each certified segment on that segment, t = p + (q - p) tau."""
+    content, seen = _content(), []
+    original = RF.tau_nets
+    monkeypatch.setattr(RF, "tau_nets", lambda P, N, a, w, e: seen.append((a, w, e)) or original(P, N, a, w, e))
+    RF.verify_family_content(content)
+    seg = content["segments"][0]
+    assert seen == [(Fr(seg["from"]), Fr(seg["to"]) - Fr(seg["from"]), seg["scale"])]
+
+
+def test_couplings_only_in_block_1():
+    """beta_j + t (cos(2 pi (j - 1)/N) + cos(2 pi (j - 2)/N)), the betas' mode nu = 1: only the coupling B_1 moves,
+    no K3, so the spectrum holds on the whole box; the characteristic map moves, and 5.a is replayed on it."""
+    delta = {"beta": {"default": "cos(2*pi*(j-1)/N) + cos(2*pi*(j-2)/N)"}}
+    r = analyse_affine(NR, delta, ("-1/64", "1/64"), 7, name="b1")
+    assert r.k3 == [] and r.moved["couplings"] == [1, 6] and r.charmap is not None
+    assert r.certified == (Fr(-1, 64), Fr(1, 64), True, True)
+    got = RF.verify_family_content(json.loads(json.dumps(family_certificate(r))))
+    assert got.charmap and {v for _, _, v in got.segments} == {"certified"}
+
+
+@pytest.mark.parametrize("tree, message", [
+    ("X", "segment 0 trees[0]: the symbol 'X' (position 0) is not one of '01'"),
+    ("0" * ((1 << 20) + 1), "segment 0 trees[0]: a string of 1048577 characters exceeds the limit 1048576"),
+])
+def test_malformed_trees_by_whole_message(tree, message):
+    content = _content()
+    content["segments"][0]["trees"][0] = tree
+    assert family_refusal(content) == message

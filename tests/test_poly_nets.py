@@ -61,3 +61,22 @@ def test_the_producers_polynomial_test_agrees_with_the_checkers():
     for b in range(5):
         for c, (x, y) in enumerate(poly_refine_children(*nets[b])):
             assert (abs(c_lo[4 * b + c] - np.array(x)) <= 1).all() and (abs(c_hi[4 * b + c] - np.array(y)) <= 1).all()
+
+
+def test_bounds_over_tau():
+    """lows[0] + sum of the negative parts of the other lower bounds; highs[0] + the positive parts."""
+    from certify.check.poly_nets import _over_tau
+    assert _over_tau([5, -3, 2], [7, 4, -1]) == (2, 11)
+    assert _over_tau([5, 2], [7, -1]) == (5, 7)
+    assert _over_tau([5], [7]) == (5, 7)
+
+
+def test_bounds_pass_at_its_boundaries():
+    """(i) strict: S = c_{m+1} + c_m < 4 delta_m; delta_m > 0 on its own; the ratio test a <= K b."""
+    from certify.check.replay_regularity import bounds_pass
+    assert bounds_pass([1] * 6, [1] * 5, [1] * 5)                 # S = 2 < 4, P = 2, Q = 6 <= K P
+    assert not bounds_pass([2] * 6, [1] * 5, [1] * 5)             # S = 4, not < 4
+    assert not bounds_pass([-10] * 6, [0] * 5, [0] * 5)           # S < 0 = 4 delta, but delta = 0
+    assert bounds_pass([0] * 6, [1] * 5, [1] * 5)                 # P = Q = 4
+    # Q_m = 4 high + S against K P_{m+1} = K (4 low): high/low = 5 passes (20 <= 23.3), 6 does not (24 > 23.3)
+    assert bounds_pass([0] * 6, [1] * 5, [5] * 5) and not bounds_pass([0] * 6, [1] * 5, [6] * 5)

@@ -1,5 +1,5 @@
 """Condition 5.a for nets that are polynomials in a parameter (issue 11, nu = +-1 directions;
-docs/families.md "Next", step 3).  WORK IN PROGRESS (branch wip/nu1-charmap): no replay uses it yet.
+README "When block 1 moves"; used by :func:`certify.check.replay_family._charmap`).
 
 A net z(tau) = sum_k z_k tau^k, tau in [0, 1] (t = a + w tau on a t-interval [a, a + w]), is given by
 integer boxes of its coefficient nets, lo[k][m][n] <= z_k[m][n] <= hi[k][m][n] (units 2^-Q).  A linear form L
@@ -14,7 +14,7 @@ The 4-point refinement is linear, so a child's coefficient nets are the refined 
 (:func:`certify.check.replay_regularity.refine_children`, applied to each k).
 """
 
-from .replay_regularity import refine_children
+from .replay_regularity import bounds_pass, refine_children
 
 __all__ = ["poly_net_passes", "poly_refine_children"]
 
@@ -25,34 +25,18 @@ def _over_tau(lows, highs):
 
 
 def poly_net_passes(lo, hi):
-    """Condition 5.a (i)-(iii) for every tau in [0, 1] and every net in the coefficient boxes (module docstring).
-    lo, hi: lists over k of 6x6 integer nets."""
+    """Condition 5.a (i)-(iii) for every tau in [0, 1] and every net in the coefficient boxes (module
+    docstring): the bounds of c_m, delta_m and Delta_m over tau, decided by
+    :func:`certify.check.replay_regularity.bounds_pass`.  lo, hi: lists over k of 6x6 integer nets."""
     K = range(len(lo))
     c_hi = []
     for m in range(6):
-        worst = None
-        for n in range(1, 5):
-            s_lo, s_hi = _over_tau([2 * lo[k][m][n] - hi[k][m][n - 1] - hi[k][m][n + 1] for k in K],
-                                   [2 * hi[k][m][n] - lo[k][m][n - 1] - lo[k][m][n + 1] for k in K])
-            bound = max(s_hi, -s_lo)
-            worst = bound if worst is None or bound > worst else worst
-        c_hi.append(worst)
-    P_lo, Q_hi = [], []
-    for m in range(5):
-        d = [_over_tau([lo[k][m + 1][n] - hi[k][m][n] for k in K], [hi[k][m + 1][n] - lo[k][m][n] for k in K])
-             for n in (2, 3)]
-        low, high = min(x for x, _ in d), max(y for _, y in d)
-        S = c_hi[m + 1] + c_hi[m]
-        if not (S < 4 * low and low > 0):
-            return False
-        P_lo.append(4 * low - S)
-        Q_hi.append(4 * high + S)
-    for m in range(4):
-        for a, b in ((Q_hi[m], P_lo[m + 1]), (Q_hi[m + 1], P_lo[m])):
-            d = a - 3 * b
-            if d > 0 and d * d > 8 * b * b:
-                return False
-    return True
+        ends = [_over_tau([2 * lo[k][m][n] - hi[k][m][n - 1] - hi[k][m][n + 1] for k in K],
+                          [2 * hi[k][m][n] - lo[k][m][n - 1] - lo[k][m][n + 1] for k in K]) for n in range(1, 5)]
+        c_hi.append(max(max(s_hi, -s_lo) for s_lo, s_hi in ends))
+    d = [[_over_tau([lo[k][m + 1][n] - hi[k][m][n] for k in K], [hi[k][m + 1][n] - lo[k][m][n] for k in K])
+          for n in (2, 3)] for m in range(5)]
+    return bounds_pass(c_hi, [min(x for x, _ in dm) for dm in d], [max(y for _, y in dm) for dm in d])
 
 
 def poly_refine_children(lo, hi):

@@ -48,7 +48,7 @@ from fractions import Fraction
 
 from ..model.blocks import dependency_pieces, fourier_block, fourier_sums
 from ..model.canonical import content_hash
-from ..model.charmap_t import DEGREE, affine_half_eigenvector, source_factor, tau_nets
+from ..model.charmap_t import DEGREE, affine_half_eigenvector, tau_nets
 from ..model.nets import CHECKS, net_layout
 from ..model.family import AFFINE, AFFINE_BOX, KINDS, PARAMETERS, ModeError, delta_definition, deltas_definition, mode_definition
 from ..model.parametric import ParameterError, base_name, parametric_box, parametric_family
@@ -58,7 +58,7 @@ from .envelope import read_document
 from .errors import CheckFailure, expect
 from .intervals import sign
 from .poly_nets import poly_net_passes, poly_refine_children
-from .replay_regularity import MAX_TREE_CHARS, grid_interval, replay_tree
+from .replay_regularity import MAX_TREE_CHARS, MAX_TREES_CHARS, grid_interval, replay_tree
 from .replay_spectrum import charpoly_exact
 from .replay_threshold import hurwitz_cC
 
@@ -444,29 +444,28 @@ def _moves(w0, w1, nu):
 def _charmap(w0, w1, N):
     """Block 1 moves (blocks 1 and N - 1 in the classes of :func:`_classify`): the eigenvector of 1/2 along the
     family is P(t) / P_37(t), P of degree 2 with (B0 + t D) P(t) = P(t) / 2 checked exactly
-    (:func:`certify.model.charmap_t.affine_half_eigenvector`), its source component 1 + delta t.  Returns the
-    replay of a certified segment [p, q]: P_s has no root on it (so P(t) != 0: an eigenvector; 1/2 is simple
-    where every moving K3 is admissible, its roots below 1/4), and every recorded tree of the 24 checks,
-    all of its leaves passing, is followed on the exact nets of 2^-scale omega^k P_idx(t) conj(P_37(t)),
-    t = p + (q - p) tau, as polynomials in tau (:mod:`certify.check.poly_nets`): Condition 5.a for every t of
-    [p, q] (a zero P_37(t) would make every net 0 there, which no leaf passes)."""
+    (:func:`certify.model.charmap_t.affine_half_eigenvector`).  Returns the replay of a certified segment
+    [p, q]: every recorded tree of the 24 checks, all of its leaves passing, is followed on the exact nets of
+    2^-scale omega^k P_idx(t) conj(P_37(t)), t = p + (q - p) tau, as polynomials in tau
+    (:mod:`certify.check.poly_nets`): Condition 5.a for every t of [p, q].  A zero P_37(t) would make every
+    net 0 at t, which no leaf passes (delta_m > 0), so P(t) != 0 is an eigenvector of 1/2 (simple where every
+    moving K3 is admissible, its roots below 1/4) and P(t) / P_37(t) the normalised one."""
     try:
         P = affine_half_eigenvector(fourier_block(w0, 1), fourier_block(w1, 1))
     except ValueError as exc:
         raise CheckFailure(f"block 1 moves, but {exc}") from None
-    p0, p1, p2 = source_factor(P)
-    expect(p0 == p0.field.one and p2.is_zero(), "block 1: the source component of P is not 1 + delta t")
+
+    budget = [MAX_TREES_CHARS]                     # characters of all the trees of the certificate together
 
     def replay(p, q, scale, trees, what):
-        if p1 == p1.conj():                              # a real delta: 1 + delta t keeps one strict sign on [p, q]
-            ends = {_sign(p1 * p + 1, f"{what}: P_s"), _sign(p1 * q + 1, f"{what}: P_s")}
-            expect(ends in ({1}, {-1}), f"{what}: the eigenvector P(t) vanishes on the segment")
         e = integer(scale, f"{what} scale", -64, 64)
         recs = array(trees, f"{what} trees", length=len(CHECKS))
         coeffs = tau_nets(P, N, p, q - p, e)
         grid = {}
         for n, ((a, b), coord) in enumerate(CHECKS):
             tree = string(recs[n], f"{what} trees[{n}]", max_len=MAX_TREE_CHARS, alphabet="01")
+            budget[0] -= len(tree)
+            expect(budget[0] >= 0, f"{what} trees[{n}]: the trees exceed {MAX_TREES_CHARS} characters together")
             lo = [[[0] * 6 for _ in range(6)] for _ in range(DEGREE + 1)]
             hi = [[[0] * 6 for _ in range(6)] for _ in range(DEGREE + 1)]
             for m, row in enumerate(net_layout(a, b)):

@@ -50,7 +50,7 @@ from .errors import CheckFailure
 from .intervals import enclose_ints, zeta_grid
 
 __all__ = ["REPLAY_REGULARITY", "Q_BITS", "MAX_TREE_CHARS", "MAX_TREES_CHARS", "MAX_TREE_DEPTH", "MAX_NET_BITS",
-           "net_passes", "refine_children", "grid_interval", "replay_tree"]
+           "net_passes", "bounds_pass", "refine_children", "grid_interval", "replay_tree"]
 
 Q_BITS = 64
 MAX_TREE_CHARS = 1 << 20     # characters of one recorded quadtree (genuine ones: under 3,000 at N <= 50,
@@ -237,7 +237,9 @@ def net_passes(lo, hi):
     Q_{m+1} / P_m.  Checked, for the worst ends: (i) with delta_lo > 0 (so P_lo >= 1 and every ratio
     below has positive terms), (ii) >= 1/K and (iii) <= K.  The other two inequalities follow for every
     net of the box: P_m <= Q_m and P_{m+1} <= Q_{m+1} give (ii) <= (iii), so (ii) <= (iii) <= K and
-    (iii) >= (ii) >= 1/K (docs/mutation-testing.md, run 3); the paper's four ratio bounds hold.
+    (iii) >= (ii) >= 1/K (docs/mutation-testing.md, run 3); the paper's four ratio bounds hold.  (The same
+    decision as :func:`bounds_pass`, written out here because this is the checker's hottest loop;
+    tests/test_poly_nets.py asserts that they decide alike.)
     """
     c_hi, l2, l3, h2, h3 = [], [], [], [], []
     for (L0, L1, L2, L3, L4, L5), (H0, H1, H2, H3, H4, H5) in zip(lo, hi):
@@ -257,6 +259,29 @@ def net_passes(lo, hi):
         b2, b3 = h2[m + 1] - l2[m], h3[m + 1] - l3[m]      # upper bounds
         P_lo.append(4 * low - S)
         Q_hi.append(4 * (b2 if b2 > b3 else b3) + S)       # 4 Delta_hi + S
+    for m in range(4):                   # (ii) >= 1/K: Q_m <= K P_{m+1};  (iii) <= K: Q_{m+1} <= K P_m
+        for a, b in ((Q_hi[m], P_lo[m + 1]), (Q_hi[m + 1], P_lo[m])):
+            d = a - 3 * b                                              # a <= K b, as _le_K
+            if d > 0 and d * d > 8 * b * b:
+                return False
+    return True
+
+
+def bounds_pass(c_hi, low, high):
+    """Condition 5.a (i)-(iii) from c_hi[m] >= c_m (m = 0..5), low[m] <= delta_m and high[m] >= Delta_m
+    (m = 0..4).  With P_m = 4 delta_m - c_{m+1} - c_m (the margin of (i)) and Q_m = 4 Delta_m + c_{m+1} + c_m,
+    (ii) at m is P_{m+1} / Q_m and (iii) at m is Q_{m+1} / P_m.  Checked, for the worst ends: (i) with
+    delta_lo > 0 (so P_lo >= 1 and every ratio below has positive terms), (ii) >= 1/K and (iii) <= K.  The
+    other two inequalities follow: P_m <= Q_m and P_{m+1} <= Q_{m+1} give (ii) <= (iii), so (ii) <= (iii) <= K
+    and (iii) >= (ii) >= 1/K (docs/mutation-testing.md, run 3); the paper's four ratio bounds hold.
+    """
+    P_lo, Q_hi = [], []                  # per m = 0..4, with S = c_hi[m+1] + c_hi[m]
+    for m in range(5):
+        S = c_hi[m + 1] + c_hi[m]
+        if not (S < 4 * low[m] and low[m] > 0):            # (i), and delta_lo > 0
+            return False
+        P_lo.append(4 * low[m] - S)
+        Q_hi.append(4 * high[m] + S)                       # 4 Delta_hi + S
     for m in range(4):                   # (ii) >= 1/K: Q_m <= K P_{m+1};  (iii) <= K: Q_{m+1} <= K P_m
         for a, b in ((Q_hi[m], P_lo[m + 1]), (Q_hi[m + 1], P_lo[m])):
             d = a - 3 * b                                              # a <= K b, as _le_K

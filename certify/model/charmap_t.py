@@ -1,8 +1,6 @@
 """The eigenvector of 1/2 along an affine family of blocks, exactly, as a polynomial in t (issue 11:
 directions with a nu = +-1 part; docs/families.md "Next", step 2).
 
-WORK IN PROGRESS (branch wip/nu1-charmap): no proof uses this module yet.
-
 For blocks M(t) = B0 + t D (D = B1 - B0, Fourier blocks nu = 1 of S and S + Delta) whose moving entries are
 those of row 2 (the coupling B_1 and K3's C_1), the eigenvector of 1/2 normalised at the source piece
 (w_s = 1, s the point (1, 0)) is w(t) = P(t) / d(t) with d affine and P of degree <= 2 (module docstring
@@ -13,9 +11,8 @@ eigenvectors at four values of t and then checks, exactly and coefficient by coe
     (B0 + t D) (P0 + t P1 + t^2 P2) = (P0 + t P1 + t^2 P2) / 2,
 
 i.e. B0 P0 = P0/2, B0 P1 + D P0 = P1/2, B0 P2 + D P1 = P2/2, D P2 = 0.  So, whatever the derivation, P(t) is
-an eigenvector of M(t) for 1/2 at every t where it is not 0 (P_s(t) = 1 + delta t is the only component
-needed to see that), and where 1/2 is simple it is the eigenvector; the characteristic mesh is
-P(t) / P_37(t).
+an eigenvector of M(t) for 1/2 at every t where it is not 0, and where 1/2 is simple it is the
+eigenvector; the characteristic mesh is P(t) / P_37(t).
 """
 
 from fractions import Fraction
@@ -26,7 +23,7 @@ from .poly import dot
 from .nets import V37
 from .topology import INDEX
 
-__all__ = ["affine_half_eigenvector", "block_at", "SAMPLES", "DEGREE", "tau_nets", "source_factor"]
+__all__ = ["affine_half_eigenvector", "block_at", "SAMPLES", "DEGREE", "tau_nets"]
 
 DEGREE = 4        # the degree in t of omega^k P_idx(t) conj(P_37(t))
 
@@ -133,9 +130,3 @@ def tau_nets(P, N, a, w, scale_exp):
         rot = F.zeta(F.M // N * k) * scale
         out[(k, idx)] = _taylor(_mul([rot * p[idx] for p in P], conj37, F), Fraction(a), Fraction(w), F)
     return out
-
-
-def source_factor(P):
-    """(P0_s, P1_s, P2_s) at the source point s = (1, 0): the component that is 1 + delta t."""
-    s = INDEX[(1, 0)]
-    return tuple(p[s] for p in P)
