@@ -24,6 +24,8 @@ ls -l "$OUT"
      --figure "$OUT/family-novara-romani-mode2.png" > /dev/null
 "$PY" -m certify.cli family --scheme schemes/families/novara-romani-t.toml --N 5..20 \
      --figure "$OUT/family-novara-romani-t.png" > /dev/null
+"$PY" -m certify.cli family --scheme schemes/families/novara-romani-mode1.toml --N 5..12 \
+     --figure "$OUT/family-novara-romani-mode1.png" > /dev/null
 "$PY" -m certify.cli family --scheme schemes/families/novara-romani-transfer.toml --N 5..20 \
      --figure "$OUT/family-novara-romani-transfer.png" > /dev/null
 "$PY" -m certify.cli family --scheme schemes/families/novara-romani-modes2-3-box.toml --N 9 \
