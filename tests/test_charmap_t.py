@@ -60,7 +60,7 @@ def test_with_both_entries_moving_the_eigenvector_is_affine():
     assert [x / P[V37] for x in P[1:]] == list(half_eigenvector(block_at(b0, b1, t)).values)
 
 
-@pytest.mark.parametrize("e", [3, -2])
+@pytest.mark.parametrize("e", [3, 0, -3])
 def test_the_tau_coefficients_are_the_scaled_mesh(e):
     """tau_nets at tau = 0, 1/2, 1 is 2^-e omega^k v_idx(t) |P_37(t)|^2 with v the exact normalised eigenvector at
     t = a + w tau (a = -1/50, w = 1/30), for every net key; the centre is 0."""

@@ -64,7 +64,7 @@ def _tree(c, k=0):
 @pytest.mark.parametrize("edit, message", [
     (lambda c: c["segments"][0]["trees"].__setitem__(0, "0"), "segment 0: Condition 5.a, check 0: "),
     (lambda c: c["segments"][0]["trees"].__setitem__(0, _tree(c) + "0"),
-     "segment 0: Condition 5.a, check 0: the quadtree string continues after its root is complete"),
+     "segment 0: Condition 5.a, check 0: a leaf marked as passing (depth 0) fails Condition 5.a"),
     (lambda c: c["segments"][0]["trees"].__setitem__(0, _tree(c).replace("0", "x", 1)),
      "segment 0 trees[0]: the symbol 'x'"),
     (lambda c: c["segments"][0]["trees"].pop(), "segment 0 trees: 23 entries, 24 required"),
@@ -133,3 +133,17 @@ def test_malformed_trees_by_whole_message(tree, message):
     content = _content()
     content["segments"][0]["trees"][0] = tree
     assert family_refusal(content) == message
+
+
+@pytest.mark.parametrize("lengths, message", [
+    ([180000] * 24, "segment 0 trees[23]: the trees exceed 4194304 characters together"),
+    ([174762] * 23 + [4194304 - 23 * 174762],
+     "segment 0: Condition 5.a, check 0: a leaf marked as passing (depth 0) fails Condition 5.a"),
+])
+def test_the_trees_of_a_certificate_are_bounded_together(lengths, message):
+    """At most 2^22 characters of trees in all, counted before any tree is followed (exactly 2^22 is allowed:
+    then the first tree is followed, and refused for what it is)."""
+    content = _content()
+    content["segments"][0]["trees"] = ["0" * n for n in lengths]
+    assert family_refusal(content) == message
+

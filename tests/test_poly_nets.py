@@ -80,3 +80,4 @@ def test_bounds_pass_at_its_boundaries():
     assert bounds_pass([0] * 6, [1] * 5, [1] * 5)                 # P = Q = 4
     # Q_m = 4 high + S against K P_{m+1} = K (4 low): high/low = 5 passes (20 <= 23.3), 6 does not (24 > 23.3)
     assert bounds_pass([0] * 6, [1] * 5, [5] * 5) and not bounds_pass([0] * 6, [1] * 5, [6] * 5)
+    assert not bounds_pass([2] * 6, [1] * 5, [-1] * 5)            # S = 4 delta: (i) fails though Q = 0 would pass

@@ -460,12 +460,13 @@ def _charmap(w0, w1, N):
     def replay(p, q, scale, trees, what):
         e = integer(scale, f"{what} scale", -64, 64)
         recs = array(trees, f"{what} trees", length=len(CHECKS))
+        for n, tree in enumerate(recs):                  # every tree read, and the work bounded, before any is followed
+            budget[0] -= len(string(tree, f"{what} trees[{n}]", max_len=MAX_TREE_CHARS, alphabet="01"))
+            expect(budget[0] >= 0, f"{what} trees[{n}]: the trees exceed {MAX_TREES_CHARS} characters together")
         coeffs = tau_nets(P, N, p, q - p, e)
         grid = {}
         for n, ((a, b), coord) in enumerate(CHECKS):
-            tree = string(recs[n], f"{what} trees[{n}]", max_len=MAX_TREE_CHARS, alphabet="01")
-            budget[0] -= len(tree)
-            expect(budget[0] >= 0, f"{what} trees[{n}]: the trees exceed {MAX_TREES_CHARS} characters together")
+            tree = recs[n]
             lo = [[[0] * 6 for _ in range(6)] for _ in range(DEGREE + 1)]
             hi = [[[0] * 6 for _ in range(6)] for _ in range(DEGREE + 1)]
             for m, row in enumerate(net_layout(a, b)):
