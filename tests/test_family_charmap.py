@@ -64,7 +64,7 @@ def _tree(c, k=0):
 @pytest.mark.parametrize("edit, message", [
     (lambda c: c["segments"][0]["trees"].__setitem__(0, "0"), "segment 0: Condition 5.a, check 0: "),
     (lambda c: c["segments"][0]["trees"].__setitem__(0, _tree(c) + "0"),
-     "segment 0: Condition 5.a, check 0: a leaf marked as passing (depth 0) fails Condition 5.a"),
+     "segment 0: Condition 5.a, check 0: the quadtree string continues after its root is complete"),
     (lambda c: c["segments"][0]["trees"].__setitem__(0, _tree(c).replace("0", "x", 1)),
      "segment 0 trees[0]: the symbol 'x'"),
     (lambda c: c["segments"][0]["trees"].pop(), "segment 0 trees: 23 entries, 24 required"),
