@@ -50,7 +50,8 @@ def poly_refine(lo, hi):
 
 def poly_initial_nets(coeffs, P=44, prec=160):
     """int64 (24, DEGREE + 1, 6, 6) lo, hi on the grid 2^-P enclosing the exact tau-coefficients ``coeffs``
-    (:func:`certify.model.charmap_t.tau_nets`): Arb enclosures rounded outward (floor / ceiling)."""
+    (:func:`certify.model.charmap_t.tau_nets`): Arb enclosures rounded outward (floor / ceiling).  The grid
+    2^-(44 - e) for coefficients of scale 0 is the grid 2^-44 for the same times 2^-e."""
     from .model.charmap_t import DEGREE
     from .model.nets import CHECKS, layout
     from .regularity import _scaled_bounds
@@ -59,7 +60,7 @@ def poly_initial_nets(coeffs, P=44, prec=160):
         balls = [c.to_acb(prec) for c in cs]
         for coord in ("x", "y"):
             table[(key, coord)] = [(0, 0) if key[1] == 0 else _scaled_bounds(b.real if coord == "x" else b.imag, P)[0:4:3]
-                                   for b in balls]
+                                   for b in balls]                  # (floor of the lower end, ceiling of the upper)
     lo = np.empty((len(CHECKS), DEGREE + 1, 6, 6), dtype=np.int64)
     hi = np.empty((len(CHECKS), DEGREE + 1, 6, 6), dtype=np.int64)
     for q, ((a, b), coord) in enumerate(CHECKS):
@@ -94,11 +95,13 @@ def poly_tree(lo, hi, max_depth):
     return closed, "".join(out), leaves
 
 
-def scale_exponent(coeffs):
-    """e with every |coefficient| < 2^e / 2 (from floats: a guide for the scale, any e is sound)."""
+def approx_scale_exponent(coeffs):
+    """approx_: e >= 0 with every |coefficient| below 2^(e - 1), from float values (it chooses the positive
+    factor 2^-e that keeps the int64 nets small; any e is sound, the checker replays with the recorded one)."""
     import math
-    biggest = max((abs(complex(c.to_acb(53).real.mid()) + 1j * float(c.to_acb(53).imag.mid()))
-                   for cs in coeffs.values() for c in cs), default=1.0)
+    sizes = [abs(complex(float(a.real.mid()), float(a.imag.mid())))
+             for cs in coeffs.values() for a in (c.to_acb(53) for c in cs)]
+    biggest = max(sizes, default=0.0)
     return max(0, math.ceil(math.log2(biggest)) + 2) if biggest > 0 else 0
 
 
@@ -112,8 +115,9 @@ def charmap_pieces(P, N, lo_t, hi_t, max_depth=12, min_width=None):
     stack, out = [(Fraction(lo_t), Fraction(hi_t))], []
     while stack:
         a, b = stack.pop()
-        e = scale_exponent(tau_nets(P, N, a, b - a, 0))
-        lo, hi = poly_initial_nets(tau_nets(P, N, a, b - a, e))
+        coeffs = tau_nets(P, N, a, b - a, 0)
+        e = approx_scale_exponent(coeffs)
+        lo, hi = poly_initial_nets(coeffs, P=44 - e)      # the grid 2^-44 for the coefficients times 2^-e
         trees = []
         for q in range(lo.shape[0]):
             closed, tree, _ = poly_tree(lo[q], hi[q], max_depth)
