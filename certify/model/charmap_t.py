@@ -1,5 +1,5 @@
 """The eigenvector of 1/2 along an affine family of blocks, exactly, as a polynomial in t (issue 11:
-directions with a nu = +-1 part; docs/families.md "Next", step 2).
+directions with a nu = +-1 part; README "When block 1 moves", docs/families.md).
 
 For blocks M(t) = B0 + t D (D = B1 - B0, Fourier blocks nu = 1 of S and S + Delta) whose moving entries are
 those of row 2 (the coupling B_1 and K3's C_1), the eigenvector of 1/2 normalised at the source piece
@@ -121,7 +121,7 @@ def tau_nets(P, N, a, w, scale_exp):
     from .nets import net_keys
     F = P[0][0].field
     conj37 = [p[V37].conj() for p in P]
-    scale = F(Fraction(1, 2) ** scale_exp) if scale_exp >= 0 else F(2 ** -scale_exp)
+    scale = F(Fraction(2) ** -scale_exp)
     out = {}
     for k, idx in net_keys():
         if idx == 0:
