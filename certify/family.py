@@ -608,7 +608,9 @@ def segments(r, step=DEFAULT_RESOLUTION):
     """The box as consecutive closed segments [p, q] with a verdict: "certified" (S_t certified for every t
     of the segment), "fails" (bounded_curvature_spectrum fails for every t), "undecided" (at most ``step``
     wide, around an end of the theorem's interval).  A failing segment names a ``witness``: an admissible t
-    on the other side of the gap (the admissible t form an interval, so every t of the segment is not)."""
+    on the other side of the gap (the admissible t form an interval, so every t of the segment is not).  When
+    block 1 moves (``r.charmap``) each certified segment is a t-piece with its Condition 5.a (``scale``,
+    ``trees``), and where 5.a does not close the segment is "unproven" (:func:`_charmap_segments`)."""
     if r.charmap is not None:
         if step not in r.pieces:
             r.pieces[step] = _charmap_segments(r, _spectral_segments(r, step))
