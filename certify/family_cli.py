@@ -33,7 +33,8 @@ DESCRIPTION = ("For the family S_t of a scheme whose gammas (or betas) move alon
                "moves only entries between pieces: certified for every t.  A family file (schemes/families/*.toml) "
                "may instead declare any direction Delta ([family.delta]) or write the weights in a parameter t "
                "([parameters]): every block is classified exactly and the certified t is the intersection of the "
-               "intervals of the moving K3; with two parameters t and u ([family.delta.t] and [family.delta.u], or "
+               "intervals of the moving K3 (where block 1 moves, also where Condition 5.a is proven on t-pieces "
+               "for every t); with two parameters t and u ([family.delta.t] and [family.delta.u], or "
                "[parameters] t and u) the box is partitioned into certified, failing and undecided sub-boxes.")
 
 
