@@ -429,16 +429,11 @@ def _affine(content, scheme, w0, w1, N, name, box, resolution):
     moving K3 at once (the admissible t are an intersection of intervals, one interval: a failing segment's
     witness and end decide it as for one piece); without a moving K3, one certified segment, the box."""
     moving = _recorded_moves(content, w0, w1, N, _read_k3, charmap_ok=True)
-    charmap = _charmap(w0, w1, N) if _moves(w0, w1, 1) else None
+    moved = content["moved"]                     # (now the classification of every block, exactly)
+    charmap = _charmap(w0, w1, N) if 1 in moved["couplings"] or any(x["nu"] == 1 for x in moved["k3"]) else None
     return FamilyCheck(scheme.name, AFFINE, name, N, _moving_segments(content, box, resolution, moving, charmap),
                        folder=name, delta=content["family"]["delta"], from_source="source" in content["family"],
                        charmap=charmap is not None)
-
-
-def _moves(w0, w1, nu):
-    """Whether block nu of S_1 differs from S's, entry by entry."""
-    b0, b1 = fourier_block(w0, nu), fourier_block(w1, nu)
-    return any(x != y for r0, r1 in zip(b0.rows, b1.rows) for x, y in zip(r0, r1))
 
 
 def _charmap(w0, w1, N):
