@@ -61,3 +61,13 @@ def family_refusal(content):
     with pytest.raises(CheckFailure) as info:
         verify_family_content(content)
     return str(info.value)
+
+
+def edited_copy(source, tmp_path, old, new):
+    """tmp_path/f.toml: the file ``source`` with its first ``old`` replaced by ``new`` (which must occur)."""
+    text = Path(source).read_text()
+    assert old in text, old
+    path = Path(tmp_path) / "f.toml"
+    path.write_text(text.replace(old, new, 1))
+    return path
+

@@ -21,7 +21,7 @@ from certify.family_cli import UsageError, family_data, family_file
 from certify.model.family import ModeError, deltas_definition
 from certify.model.scheme import load_scheme, scheme_from_data
 
-from helpers import family_refusal
+from helpers import edited_copy, family_refusal
 
 ROOT = Path(__file__).resolve().parent.parent
 FILE = ROOT / "schemes" / "families" / "novara-romani-modes2-3-box.toml"
@@ -174,10 +174,7 @@ def test_the_family_file_and_verify_in_place(tmp_path, capsys):
     ('u = ["-1/16", "1/16"]\n', '', "[family] depth belongs to a two-parameter family"),
 ])
 def test_box_family_file_errors(tmp_path, old, new, message):
-    text = FILE.read_text()
-    assert old in text
-    path = tmp_path / "f.toml"
-    path.write_text(text.replace(old, new, 1))
+    path = edited_copy(FILE, tmp_path, old, new)
     with pytest.raises(UsageError) as info:
         family_file(str(path), family_data(str(path)))
     assert message in str(info.value)

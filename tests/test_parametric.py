@@ -17,7 +17,7 @@ from certify.model.expr import ExpressionError, evaluate, parse
 from certify.model.field import field
 from certify.model.scheme import load_scheme, scheme_from_data
 from certify.model.parametric import ParameterError, degree, parametric_box, parametric_family, substitute
-from helpers import family_refusal
+from helpers import edited_copy, family_refusal
 
 ROOT = Path(__file__).resolve().parent.parent
 FILE = ROOT / "schemes" / "families" / "novara-romani-t.toml"
@@ -78,12 +78,8 @@ def test_the_file_at_a_point_is_the_family_at_that_point():
     assert certify_valence(scheme_from_data({**point, "name": "p"}, "p"), 9).certified
 
 
-def _variant(tmp_path, old, new, where=None):
-    text = FILE.read_text()
-    assert old in text
-    path = tmp_path / "f.toml"
-    path.write_text(text.replace(old, new, 1))
-    return path
+def _variant(tmp_path, old, new):
+    return edited_copy(FILE, tmp_path, old, new)
 
 
 @pytest.mark.parametrize("old, new, message", [
@@ -409,9 +405,7 @@ def test_parametric_box_messages_in_full():
 
 @pytest.mark.parametrize("depth, ok", [(11, False), ("6", False), (0, True)])
 def test_the_depth_of_a_two_parameter_file(tmp_path, depth, ok):
-    text = TU.read_text().replace("depth = 6", f"depth = {json.dumps(depth)}")
-    path = tmp_path / "f.toml"
-    path.write_text(text)
+    path = edited_copy(TU, tmp_path, "depth = 6", f"depth = {json.dumps(depth)}")
     if ok:
         assert family_file(str(path), family_data(str(path)))[2][2] == depth
     else:
@@ -440,8 +434,7 @@ def test_what_the_translation_leaves_to_the_scheme_reader():
 ])
 def test_a_bad_box_names_the_file_and_the_parameter(tmp_path, capsys, old, new, message):
     from certify.cli import main
-    path = tmp_path / "f.toml"
-    path.write_text(TU.read_text().replace(old, new))
+    path = edited_copy(TU, tmp_path, old, new)
     assert main(["--scheme", str(path), "--N", "9", "--out", str(tmp_path / "out")]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and err[0].endswith(message) and not (tmp_path / "out").exists()
