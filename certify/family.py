@@ -42,8 +42,9 @@ certificate (:func:`family_certificate`, schema ``certify-family/1``) is replaye
 :mod:`certify.check.replay_family`; two parameters on a box: :mod:`certify.family_box`.  A Delta with a
 nu = +-1 part moves block 1 and the characteristic map: then Condition 5.a is proven for every t of each
 t-piece on nets polynomial in t (:func:`_charmap_segments`, :mod:`certify.regularity_t`, with the exact
-eigenvector of :mod:`certify.model.charmap_t`); not yet the Jacobian route over t, nor more than two
-parameters (alpha cannot move: Conditions 1-3 fix every A_nu).
+eigenvector of :mod:`certify.model.charmap_t`; on a box of two parameters, for every (t, u) of each certified
+sub-box, :mod:`certify.family_box`); not yet the Jacobian route over t, nor more than two parameters (alpha
+cannot move: Conditions 1-3 fix every A_nu).
 """
 
 from dataclasses import dataclass, field as dc_field
@@ -352,8 +353,8 @@ def classify(w0, w1, N, charmap=False):
         if not diff:
             continue
         if nu in (1, N - 1) and not charmap:
-            raise FamilyError(f"block {nu} moves with t (it carries 1/2 and the characteristic map): a two-parameter "
-                              "box whose Delta has a nu = +-1 part is not covered yet; use one parameter")
+            raise FamilyError(f"block {nu} moves with t (it carries 1/2 and the characteristic map), which a mode "
+                              "family (2 <= k < N/2) never does; write the direction in a family file")
         if nu == 0 and any(b1.rows_not_summing_to_one() for b1 in b1s):
             raise FamilyError("block 0 moves so that a row does not sum to 1 (the constant eigenvector of 1)")
         pieces = dependency_pieces(b0)

@@ -18,9 +18,17 @@ intersection of strips, convex.  Hence, for a sub-box (decided exactly at its fo
   is not 1/4 on the whole sub-box, so bounded_curvature_spectrum fails there;
 - **undecided** otherwise, at the depth cap of the quadtree (the box halved in both directions per level).
 
+Where block 1 (and N - 1) moves too (a nu = +-1 part of Delta_t or Delta_u: the characteristic map moves),
+the eigenvector of 1/2 is P(t, u) / P_37(t, u) (:func:`certify.model.charmap_t.box_half_eigenvector`), and a
+sub-box is certified only if, besides its corners, Condition 5.a holds for every (t, u) of it: the 24
+quadtrees close on nets polynomial in (tau, sigma) in [0, 1]^2 (:func:`certify.regularity_t.box_trees`).
+Where they do not close, the sub-box is halved again; at the depth cap it is **unproven** ('n': the
+spectral conditions hold there, Condition 5.a is not proven; no claim).
+
 The certificate (schema ``certify-family/1``, kind ``affine-box``) records the quadtree in preorder ('1' split
 in the order (t low, u low), (t high, u low), (t low, u high), (t high, u high); 'c', 'f', 'u' leaves) and the
-moving K3 that fails on each 'f' leaf; :mod:`certify.check.replay_family` replays it.
+moving K3 that fails on each 'f' leaf, and where block 1 moves, for each 'c' leaf in preorder its
+Condition 5.a (``charmap``: scale and trees); :mod:`certify.check.replay_family` replays it.
 """
 
 from dataclasses import dataclass, field as dc_field
@@ -36,6 +44,8 @@ __all__ = ["BoxResult", "analyse_box", "box_certificate", "DEFAULT_DEPTH", "MAX_
 
 DEFAULT_DEPTH = 6        # levels of the quadtree (the box halved in both directions per level)
 MAX_DEPTH = 10
+CHARMAP_DEPTH = 14       # quadtree levels of Condition 5.a on a sub-box (certify.family.CHARMAP_DEPTH)
+VERDICTS = "cfun"        # certified, fails, undecided, unproven (Condition 5.a not proven; block 1 moves)
 
 
 @dataclass
@@ -54,6 +64,8 @@ class BoxResult:
     fails: list = None
     leaves: list = dc_field(default=None, repr=False)
     source: dict = dc_field(default=None, repr=False)   # the [parameters] file S and the Deltas come from
+    charmap: dict = dc_field(default=None, repr=False)  # block 1 moves: the exact P(t, u) (model.charmap_t)
+    records: list = dc_field(default=None, repr=False)  # then per 'c' leaf in preorder: {"scale", "trees"}
 
     def area(self, verdict):
         """The fraction of the box's area with that verdict (exact)."""
@@ -67,11 +79,15 @@ class BoxResult:
         if self.why:
             return f"{head}: not analysed ({self.why})"
         box = "x".join(f"[{show_number(lo)}, {show_number(hi)}]" for lo, hi in (self.box["t"], self.box["u"]))
-        counts = {v: sum(1 for *_, w in self.leaves if w == v) for v in "cfu"}
+        counts = {v: sum(1 for *_, w in self.leaves if w == v) for v in VERDICTS}
         moving = [m["nu"] for m in self.moved["k3"]]
+        unproven = (f", Condition 5.a unproven on {float(self.area('n')):.1%} ({counts['n']})"
+                    if self.charmap is not None else "")
+        charmap = "; the characteristic map moves (block 1)" if self.charmap is not None else ""
         return (f"{head}: on the box (t, u) in {box}, certified on {float(self.area('c')):.1%} of its area "
                 f"({counts['c']} sub-boxes), failing on {float(self.area('f')):.1%} ({counts['f']}), undecided on "
-                f"{float(self.area('u')):.1%} ({counts['u']}, depth {self.depth}); K3 moves in blocks {moving}")
+                f"{float(self.area('u')):.1%} ({counts['u']}, depth {self.depth}){unproven}; K3 moves in blocks "
+                f"{moving}{charmap}")
 
 
 def _scheme_at(scheme, deltas, point, what):
@@ -98,7 +114,14 @@ def analyse_box(scheme, deltas, box, N, max_depth=10, name="family", depth=DEFAU
     for p, w1 in zip(PARAMETERS, w1s):
         check_direction(scheme, w0, w1, f"Delta_{p}")
     out.base = base
-    moving = classify(w0, w1s, N)
+    moving = classify(w0, w1s, N, charmap=True)
+    if 1 in moving:
+        from .model.blocks import fourier_block
+        from .model.charmap_t import box_half_eigenvector
+        try:
+            out.charmap = box_half_eigenvector(*(fourier_block(w, 1) for w in (w0, *w1s)))
+        except ValueError as exc:
+            raise FamilyError(f"block 1 moves, but {exc}") from None
     F, C = w0.field, fourier_sums(w0, "gamma")
     k3 = [(nu, m[0], m[1], m[2], F.cos_turns(Fraction(nu, N)), C[nu]) for nu, m in sorted(moving.items()) if m]
     out.moved = {"k3": [{"nu": nu, "entry": i, "piece": piece, "s": list(s)} for nu, i, piece, s, _, _ in k3],
@@ -107,8 +130,15 @@ def analyse_box(scheme, deltas, box, N, max_depth=10, name="family", depth=DEFAU
         if not admissible(c, C0):
             out.why = f"C_{nu} of {scheme.name} itself is on the boundary of the admissible region"
             return out
-    out.tree, out.fails, out.leaves = _quadtree([(c, C0, s) for _, _, _, s, c, C0 in k3], box, depth)
+    charmap = None if out.charmap is None else (lambda sub: _charmap_trees(out.charmap, N, sub))
+    out.tree, out.fails, out.leaves, out.records = _quadtree([(c, C0, s) for _, _, _, s, c, C0 in k3], box, depth,
+                                                             charmap)
     return out
+
+
+def _charmap_trees(P, N, sub):
+    from .regularity_t import box_trees
+    return box_trees(P, N, sub, CHARMAP_DEPTH)
 
 
 def _corner_state(moving, t, u):
@@ -134,19 +164,23 @@ def _verdict(states):
     return None
 
 
-def _quadtree(moving, box, depth):
-    """(preorder string, the failing K3 index of each 'f' leaf, leaves (t0, t1, u0, u1, verdict))."""
+def _quadtree(moving, box, depth, charmap=None):
+    """(preorder string, the failing K3 index of each 'f' leaf, leaves (t0, t1, u0, u1, verdict), and with
+    ``charmap`` (sub-box -> (scale, trees or None)) the Condition 5.a record of each 'c' leaf)."""
     memo = {}
 
     def state(t, u):
         if (t, u) not in memo:
             memo[(t, u)] = _corner_state(moving, t, u)
         return memo[(t, u)]
-    tree, fails, leaves = [], [], []
+    tree, fails, leaves, records = [], [], [], []
     stack = [(box["t"][0], box["t"][1], box["u"][0], box["u"][1], 0)]
     while stack:
         t0, t1, u0, u1, d = stack.pop()
         v = "c" if not moving else _verdict([state(t, u) for t, u in ((t0, u0), (t1, u0), (t0, u1), (t1, u1))])
+        if v == "c" and charmap is not None:
+            scale, trees = charmap((t0, t1, u0, u1))
+            v = "c" if trees is not None else None if d < depth else "n"
         if v is None and d < depth:
             tree.append("1")
             tm, um = (t0 + t1) / 2, (u0 + u1) / 2
@@ -155,12 +189,14 @@ def _quadtree(moving, box, depth):
             continue
         if v is None:
             v = "u"
-        elif v != "c":
+        elif v == "c" and charmap is not None:
+            records.append({"scale": scale, "trees": trees})
+        elif v not in ("c", "n"):
             fails.append(v[1])
             v = "f"
         tree.append(v)
         leaves.append((t0, t1, u0, u1, v))
-    return "".join(tree), fails, leaves
+    return "".join(tree), fails, leaves, (records if charmap is not None else None)
 
 
 def box_certificate(r):
@@ -174,7 +210,7 @@ def box_certificate(r):
                    **({"source": r.source} if r.source is not None else {})},
         "N": r.N, "base": r.base,
         "moved": {"k3": [{**m, "s": [str(x) for x in m["s"]]} for m in r.moved["k3"]], "couplings": r.moved["couplings"]},
-        "tree": r.tree, "fails": r.fails,
+        "tree": r.tree, "fails": r.fails, **({"charmap": r.records} if r.records is not None else {}),
     }
 
 
@@ -186,7 +222,7 @@ def approx_draw_box(r, out, fmt="png"):
     mpl = matplotlib_module()
     from matplotlib.figure import Figure
     from matplotlib.patches import Rectangle
-    colours = {"c": "tab:green", "f": "tab:red", "u": "0.75"}
+    colours = {"c": "tab:green", "f": "tab:red", "u": "0.75", "n": "tab:orange"}
     with mpl.rc_context(STYLE):
         fig = Figure(figsize=(6, 5), dpi=100, layout="constrained")
         ax = fig.subplots()
@@ -199,7 +235,8 @@ def approx_draw_box(r, out, fmt="png"):
         ax.axhline(0, color="0.3", lw=0.6)
         ax.set_xlabel("t")
         ax.set_ylabel("u")
-        ax.set_title(f"{r.name}, N = {r.N}\ncertified (green), failing (red), undecided (grey)", fontsize=9)
+        unproven = ", Condition 5.a unproven (orange)" if r.charmap is not None else ""
+        ax.set_title(f"{r.name}, N = {r.N}\ncertified (green), failing (red), undecided (grey){unproven}", fontsize=9)
         data = figure_bytes(fig, fmt)
     write_atomic_bytes(out, data)
     return data

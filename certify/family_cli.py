@@ -343,8 +343,9 @@ def _json(r):
                "box": {p: [str(a), str(b)] for p, (a, b) in r.box.items()}, "delta": r.deltas,
                "delta_sha256": content_hash(r.deltas)}
         if not r.why:
-            out["area"] = {v: str(r.area(v)) for v in ("c", "f", "u")}
-            out["sub_boxes"] = {v: sum(1 for *_, w in r.leaves if w == v) for v in ("c", "f", "u")}
+            verdicts = "cfun" if r.charmap is not None else "cfu"         # 'n': Condition 5.a unproven
+            out["area"] = {v: str(r.area(v)) for v in verdicts}
+            out["sub_boxes"] = {v: sum(1 for *_, w in r.leaves if w == v) for v in verdicts}
         return out
     out = {"N": r.N, "k": r.k, "family": r.family, "box": [str(r.box[0]), str(r.box[1])], "why": r.why}
     if r.family == "affine":
@@ -367,14 +368,17 @@ def table_rows(results):
     there, at which t); for a box N, the fractions of its area certified, failing and undecided (exact) and
     the counts of sub-boxes.  A valence not analysed says why."""
     if _boxed(results):
-        header = ["N", "certified", "failing", "undecided", "sub-boxes (certified / failing / undecided)"]
+        moves = any(r.charmap is not None for r in results)        # block 1 moves: a column for 'n' (5.a unproven)
+        verdicts, names = ("cfun", ["certified", "failing", "undecided", "5.a unproven"]) if moves else \
+            ("cfu", ["certified", "failing", "undecided"])
+        header = ["N"] + names + [f"sub-boxes ({' / '.join(names)})"]
         rows = []
         for r in results:
             if r.why:
-                rows.append([str(r.N), f"not analysed: {r.why}", "", "", ""])
+                rows.append([str(r.N), f"not analysed: {r.why}"] + [""] * len(verdicts))
                 continue
-            counts = " / ".join(str(sum(1 for *_, v in r.leaves if v == w)) for w in "cfu")
-            rows.append([str(r.N)] + [str(r.area(v)) for v in "cfu"] + [counts])
+            counts = " / ".join(str(sum(1 for *_, v in r.leaves if v == w)) for w in verdicts)
+            rows.append([str(r.N)] + [str(r.area(v)) for v in verdicts] + [counts])
         return header, rows
     header, rows = ["N", "certified t", "lower end", "upper end"], []
     for r in results:

@@ -49,10 +49,10 @@ def poly_refine(lo, hi):
 # ------------------------------------------------------------------ nets of a t-interval and their quadtrees
 
 def poly_initial_nets(coeffs, P=44, prec=160):
-    """int64 (24, DEGREE + 1, 6, 6) lo, hi on the grid 2^-P enclosing the exact tau-coefficients ``coeffs``
-    (:func:`certify.model.charmap_t.tau_nets`): Arb enclosures rounded outward (floor / ceiling).  The grid
-    2^-(44 - e) for coefficients of scale 0 is the grid 2^-44 for the same times 2^-e."""
-    from .model.charmap_t import DEGREE
+    """int64 (24, K, 6, 6) lo, hi on the grid 2^-P enclosing the exact coefficients ``coeffs`` (K per key:
+    :func:`certify.model.charmap_t.tau_nets`, or the monomials of :func:`certify.model.charmap_t.box_nets`):
+    Arb enclosures rounded outward (floor / ceiling).  The grid 2^-(44 - e) for coefficients of scale 0 is
+    the grid 2^-44 for the same times 2^-e."""
     from .model.nets import CHECKS, layout
     from .regularity import _scaled_bounds
     table = {}
@@ -61,8 +61,9 @@ def poly_initial_nets(coeffs, P=44, prec=160):
         for coord in ("x", "y"):
             table[(key, coord)] = [(0, 0) if key[1] == 0 else _scaled_bounds(b.real if coord == "x" else b.imag, P)[0:4:3]
                                    for b in balls]                  # (floor of the lower end, ceiling of the upper)
-    lo = np.empty((len(CHECKS), DEGREE + 1, 6, 6), dtype=np.int64)
-    hi = np.empty((len(CHECKS), DEGREE + 1, 6, 6), dtype=np.int64)
+    K = len(next(iter(coeffs.values())))
+    lo = np.empty((len(CHECKS), K, 6, 6), dtype=np.int64)
+    hi = np.empty((len(CHECKS), K, 6, 6), dtype=np.int64)
     for q, ((a, b), coord) in enumerate(CHECKS):
         for m, row in enumerate(layout(a, b)):
             for n, key in enumerate(row):
@@ -105,6 +106,20 @@ def approx_scale_exponent(coeffs):
     return max(0, math.ceil(math.log2(biggest)) + 2) if biggest > 0 else 0
 
 
+def charmap_trees(coeffs, max_depth):
+    """(scale_exp, trees): the 24 closed quadtrees of Condition 5.a on the polynomial nets of the exact
+    coefficients ``coeffs`` (at scale 0), or None for trees where one check does not close at ``max_depth``."""
+    e = approx_scale_exponent(coeffs)
+    lo, hi = poly_initial_nets(coeffs, P=44 - e)      # the grid 2^-44 for the coefficients times 2^-e
+    trees = []
+    for q in range(lo.shape[0]):
+        closed, tree, _ = poly_tree(lo[q], hi[q], max_depth)
+        if not closed:
+            return e, None
+        trees.append(tree)
+    return e, trees
+
+
 def charmap_pieces(P, N, lo_t, hi_t, max_depth=12, min_width=None):
     """Condition 5.a for every t of [lo_t, hi_t], piece by piece: bisection until every check's quadtree
     closes on a piece (or the piece is min_width wide).  Returns [(a, b, scale_exp, trees or None)] in order
@@ -115,20 +130,18 @@ def charmap_pieces(P, N, lo_t, hi_t, max_depth=12, min_width=None):
     stack, out = [(Fraction(lo_t), Fraction(hi_t))], []
     while stack:
         a, b = stack.pop()
-        coeffs = tau_nets(P, N, a, b - a, 0)
-        e = approx_scale_exponent(coeffs)
-        lo, hi = poly_initial_nets(coeffs, P=44 - e)      # the grid 2^-44 for the coefficients times 2^-e
-        trees = []
-        for q in range(lo.shape[0]):
-            closed, tree, _ = poly_tree(lo[q], hi[q], max_depth)
-            if not closed:
-                break
-            trees.append(tree)
-        if len(trees) == lo.shape[0]:
+        e, trees = charmap_trees(tau_nets(P, N, a, b - a, 0), max_depth)
+        if trees is not None or b - a <= min_width:
             out.append((a, b, e, trees))
-        elif b - a <= min_width:
-            out.append((a, b, e, None))
         else:
             m = (a + b) / 2
             stack += [(m, b), (a, m)]
     return sorted(out, key=lambda p: p[0])
+
+
+def box_trees(P, N, sub, max_depth):
+    """(scale_exp, trees or None): :func:`charmap_trees` on the sub-box (t0, t1, u0, u1) of a two-parameter
+    family whose block 1 moves (P of :func:`certify.model.charmap_t.box_half_eigenvector`)."""
+    from .model.charmap_t import box_nets
+    t0, t1, u0, u1 = sub
+    return charmap_trees(box_nets(P, N, {"t": (t0, t1), "u": (u0, u1)}, 0)[1], max_depth)

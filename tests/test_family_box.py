@@ -134,7 +134,8 @@ def _flip(symbol_from, symbol_to):
     (lambda c: c["family"].__setitem__("resolution", "1/2"), "family: unknown field(s) ['resolution']"),
     (lambda c: c.__setitem__("segments", []), "content: unknown field(s) ['segments']"),
     (lambda c: c["family"]["delta"].pop("u"), "family: deltas and the point give exactly the parameters ['t', 'u']"),
-    (lambda c: c["family"]["delta"]["u"].__setitem__("gamma", {"default": "cos(2*pi*(j-1)/N)"}), "block 1 moves with t"),
+    (lambda c: c["family"]["delta"]["u"].__setitem__("gamma", {"default": "cos(2*pi*(j-1)/N)"}),
+     "moved: the recorded moving K3 are not the blocks'"),
 ])
 def test_forged_box_certificates_are_refused(edit, message):
     content = _content()

@@ -48,7 +48,7 @@ from fractions import Fraction
 
 from ..model.blocks import dependency_pieces, fourier_block, fourier_sums
 from ..model.canonical import content_hash
-from ..model.charmap_t import DEGREE, affine_half_eigenvector, tau_nets
+from ..model.charmap_t import affine_half_eigenvector, box_half_eigenvector, box_nets, tau_nets
 from ..model.nets import CHECKS, net_layout
 from ..model.family import AFFINE, AFFINE_BOX, KINDS, PARAMETERS, ModeError, delta_definition, deltas_definition, mode_definition
 from ..model.parametric import ParameterError, base_name, parametric_box, parametric_family
@@ -66,7 +66,7 @@ __all__ = ["SCHEMA", "FamilyCheck", "verify_family_content", "verify_family_file
 
 SCHEMA = "certify-family/1"
 KEYS = ("schema", "tool", "family", "N", "base", "moved", "segments")
-BOX_KEYS = ("schema", "tool", "family", "N", "base", "moved", "tree", "fails")     # kind affine-box
+BOX_KEYS = ("schema", "tool", "family", "N", "base", "moved", "tree", "fails")     # kind affine-box (+ charmap)
 MAX_BOX_DEPTH = 10            # levels of an affine-box quadtree (certify.family_box.MAX_DEPTH)
 VERDICTS = ("certified", "fails", "undecided")
 UNPROVEN = "unproven"            # a segment where Condition 5.a is not proven (the characteristic map moves)
@@ -85,16 +85,18 @@ class FamilyCheck:
         self.from_source = from_source
 
     def _source(self):
+        pieces = "sub-boxes" if self.family == AFFINE_BOX else "t-pieces"
         moved = (f", the characteristic map moves: Condition 5.a replayed on "
-                 f"{sum(v == 'certified' for _, _, v in self.segments)} t-pieces") if self.charmap else ""
+                 f"{sum(s[-1] == 'certified' for s in self.segments)} {pieces}") if self.charmap else ""
         return moved + (", translated from its [parameters] file" if self.from_source else "")
 
     def line(self):
         if self.family == AFFINE_BOX:
-            counts = {v: sum(1 for *_, w in self.segments if w == v) for v in ("certified", "fails", "undecided")}
+            counts = {v: sum(1 for *_, w in self.segments if w == v) for v in ("certified", "fails", "undecided", UNPROVEN)}
+            unproven = f", {counts[UNPROVEN]} unproven (Condition 5.a)" if self.charmap else ""
             return (f"OK family {self.folder} ({self.name} + t Delta_t + u Delta_u, Delta sha256 "
                     f"{self.delta_sha256[:16]}{self._source()}) N={self.N}: {counts['certified']} certified, "
-                    f"{counts['fails']} failing, {counts['undecided']} undecided sub-boxes")
+                    f"{counts['fails']} failing, {counts['undecided']} undecided{unproven} sub-boxes")
         parts = ", ".join(f"{v} [{p}, {q}]" for p, q, v in self.segments)
         if self.family == AFFINE:
             return (f"OK family {self.folder} ({self.name} + t Delta, Delta sha256 {self.delta_sha256[:16]}"
@@ -117,7 +119,7 @@ def _header(content):
     """Step 0: the record's shape; returns (weights moved, k, (a, b), resolution, N); for an affine family
     (weights moved "affine") k is the family's name."""
     boxed = isinstance(content.get("family"), dict) and content["family"].get("kind") == AFFINE_BOX
-    _keys(content, BOX_KEYS if boxed else KEYS, "content")
+    _keys(content, (BOX_KEYS + (("charmap",) if "charmap" in content else ())) if boxed else KEYS, "content")
     expect(content["schema"] == SCHEMA, f"unknown schema {str(content['schema'])[:60]!r} (expected {SCHEMA})")
     from .verify import MAX_N, TOOL_VERSIONS
     tool = mapping(content["tool"], "tool", ("name", "version"))
@@ -449,28 +451,49 @@ def _charmap(w0, w1, N):
         P = affine_half_eigenvector(fourier_block(w0, 1), fourier_block(w1, 1))
     except ValueError as exc:
         raise CheckFailure(f"block 1 moves, but {exc}") from None
+    replay = _trees_replay(lambda seg, e: tau_nets(P, N, seg[0], seg[1] - seg[0], e))
+    return lambda p, q, scale, trees, what: replay((p, q), scale, trees, what)
 
+
+def _box_charmap(w0, w1s, N):
+    """:func:`_charmap` for an affine-box family: P(t, u) of total degree 2 with (B0 + t Dt + u Du) P(t, u) =
+    P(t, u) / 2 checked exactly (:func:`certify.model.charmap_t.box_half_eigenvector`); returns the replay
+    of a certified sub-box (t0, t1, u0, u1): the recorded trees followed on the exact nets of
+    2^-scale omega^k P_idx(t, u) conj(P_37(t, u)) at t = t0 + (t1 - t0) tau, u = u0 + (u1 - u0) sigma, as
+    polynomials in (tau, sigma) in [0, 1]^2 (each monomial in [0, 1]: the bounds of poly_net_passes hold
+    with the constant term first), so Condition 5.a for every (t, u) of the sub-box."""
+    try:
+        P = box_half_eigenvector(*(fourier_block(w, 1) for w in (w0, *w1s)))
+    except ValueError as exc:
+        raise CheckFailure(f"block 1 moves, but {exc}") from None
+    return _trees_replay(lambda sub, e: box_nets(P, N, {"t": sub[:2], "u": sub[2:]}, e)[1])
+
+
+def _trees_replay(nets):
+    """replay(where, scale, trees, what): the 24 recorded trees (read, and their work bounded together over
+    the certificate, before any is followed) followed on the polynomial nets of ``nets(where, scale)``
+    ({net key: exact coefficients}, the constant one first), every leaf passing."""
     budget = [MAX_TREES_CHARS]                     # characters of all the trees of the certificate together
 
-    def replay(p, q, scale, trees, what):
+    def replay(where, scale, trees, what):
         e = integer(scale, f"{what} scale", -64, 64)
         recs = array(trees, f"{what} trees", length=len(CHECKS))
-        for n, tree in enumerate(recs):                  # every tree read, and the work bounded, before any is followed
+        for n, tree in enumerate(recs):
             budget[0] -= len(string(tree, f"{what} trees[{n}]", max_len=MAX_TREE_CHARS, alphabet="01"))
             expect(budget[0] >= 0, f"{what} trees[{n}]: the trees exceed {MAX_TREES_CHARS} characters together")
-        coeffs = tau_nets(P, N, p, q - p, e)
+        coeffs = nets(where, e)
+        K = len(next(iter(coeffs.values())))
         grid = {}
         for n, ((a, b), coord) in enumerate(CHECKS):
-            tree = recs[n]
-            lo = [[[0] * 6 for _ in range(6)] for _ in range(DEGREE + 1)]
-            hi = [[[0] * 6 for _ in range(6)] for _ in range(DEGREE + 1)]
+            lo = [[[0] * 6 for _ in range(6)] for _ in range(K)]
+            hi = [[[0] * 6 for _ in range(6)] for _ in range(K)]
             for m, row in enumerate(net_layout(a, b)):
                 for col, key in enumerate(row):
                     if (key, coord) not in grid:
                         grid[(key, coord)] = [grid_interval(c, coord) for c in coeffs[key]]
                     for j, (x, y) in enumerate(grid[(key, coord)]):
                         lo[j][m][col], hi[j][m][col] = x, y
-            replay_tree(tree, lo, hi, poly_net_passes, poly_refine_children, f"{what}: Condition 5.a, check {n}")
+            replay_tree(recs[n], lo, hi, poly_net_passes, poly_refine_children, f"{what}: Condition 5.a, check {n}")
     return replay
 
 
@@ -501,22 +524,32 @@ def _read_box_k3(x, what):
 def _box(content, scheme, w0, w1s, N, name, box, depth):
     """Steps 3-6 of an affine-box family (:mod:`certify.family_box`): the recorded moving blocks are the
     classified ones (joint graph of S, S + Delta_t, S + Delta_u); then the recorded quadtree is followed and
-    every leaf's verdict proven at the sub-box's four corners, exactly (:func:`_box_leaf`)."""
-    moving = _recorded_moves(content, w0, w1s, N, _read_box_k3)
+    every leaf's verdict proven at the sub-box's four corners, exactly (:func:`_box_leaf`).  Where block 1
+    moves (:func:`_box_charmap`), each certified leaf's Condition 5.a is replayed from ``charmap`` too, and a
+    leaf at the depth cap may be unproven ('n': no claim)."""
+    moving = _recorded_moves(content, w0, w1s, N, _read_box_k3, charmap_ok=True)
+    moved = content["moved"]                     # (now the classification of every block, exactly)
+    charmap = _box_charmap(w0, w1s, N) if 1 in moved["couplings"] or any(x["nu"] == 1 for x in moved["k3"]) else None
+    expect(("charmap" in content) == (charmap is not None),
+           "charmap: recorded exactly when block 1 moves" if charmap is not None or "charmap" not in content
+           else "charmap: recorded, but block 1 does not move")
     conds, moving = _conditions(moving) if moving else (None, [])
-    leaves = _box_tree(content, box, depth, conds, moving)
+    leaves = _box_tree(content, box, depth, conds, moving, charmap)
     return FamilyCheck(scheme.name, AFFINE_BOX, name, N, leaves, folder=name, delta=content["family"]["delta"],
-                       from_source="source" in content["family"])
+                       from_source="source" in content["family"], charmap=charmap is not None)
 
 
 MAX_BOX_TREE = 1 << 22        # characters of a recorded quadtree (a full tree of depth 10 has about 1.4e6)
+BOX_VERDICTS = {"c": "certified", "f": "fails", "u": "undecided", "n": UNPROVEN}
 
 
-def _box_tree(content, box, depth, conds, moving):
-    """Follow the recorded preorder quadtree of the box; returns the leaves (t0, t1, u0, u1, verdict)."""
-    tree = string(content["tree"], "tree", max_len=MAX_BOX_TREE, alphabet="1cfu")
+def _box_tree(content, box, depth, conds, moving, charmap=None):
+    """Follow the recorded preorder quadtree of the box; returns the leaves (t0, t1, u0, u1, verdict).  With
+    ``charmap`` every 'c' leaf takes the next record of ``content["charmap"]`` (its Condition 5.a)."""
+    tree = string(content["tree"], "tree", max_len=MAX_BOX_TREE, alphabet="1cfun" if charmap else "1cfu")
     fails = array(content["fails"], "fails", max_len=MAX_BOX_TREE)
-    pos, used, leaves = 0, 0, []
+    records = array(content["charmap"], "charmap", max_len=MAX_BOX_TREE) if charmap else []
+    pos, used, done, leaves = 0, 0, 0, []
     stack = [(box["t"][0], box["t"][1], box["u"][0], box["u"][1], 0)]
     while stack:
         expect(pos < len(tree), "tree: the quadtree string ends early")
@@ -533,16 +566,23 @@ def _box_tree(content, box, depth, conds, moving):
             failing = integer(fails[used], f"fails[{used}]", 0, len(moving) - 1)
             used += 1
         _box_leaf(symbol, failing, (t0, t1, u0, u1), d, depth, conds, moving)
-        leaves.append((t0, t1, u0, u1, {"c": "certified", "f": "fails", "u": "undecided"}[symbol]))
+        if symbol == "c" and charmap:
+            expect(done < len(records), "charmap: fewer records than certified leaves")
+            what = f"charmap[{done}] (sub-box [{t0}, {t1}] x [{u0}, {u1}])"
+            _keys(records[done], ("scale", "trees"), what)
+            charmap((t0, t1, u0, u1), records[done]["scale"], records[done]["trees"], what)
+            done += 1
+        leaves.append((t0, t1, u0, u1, BOX_VERDICTS[symbol]))
     expect(pos == len(tree), "tree: the quadtree string continues after its root is complete")
     expect(used == len(fails), "fails: more entries than failing leaves")
+    expect(done == len(records), "charmap: more records than certified leaves")
     return leaves
 
 
 def _box_leaf(symbol, failing, sub, d, depth, conds, moving):
     """A leaf's verdict at the corners of its sub-box: 'c' every moving K3 admissible at the four corners;
     'f' the recorded K3 not admissible at any, C - C0 of one strict sign and a4 of one strict sign at them;
-    'u' only at the depth cap."""
+    'u' (and 'n') only at the depth cap."""
     t0, t1, u0, u1 = sub
     corners = ((t0, u0), (t1, u0), (t0, u1), (t1, u1))
     where = f"tree: sub-box [{t0}, {t1}] x [{u0}, {u1}]"
@@ -556,8 +596,8 @@ def _box_leaf(symbol, failing, sub, d, depth, conds, moving):
         expect(all(m > 0 for m in moves) or all(m < 0 for m in moves), f"{where}: the corners lie on both sides")
         signs = {_sign(_value(conds["a4"], c, C0 + m), f"{where}: a4") for m in moves}
         expect(signs in ({1}, {-1}), f"{where}: a4 vanishes on the sub-box (a root lambda = 1/4)")
-    else:
-        expect(d == depth, f"{where}: undecided above the depth cap {depth}")
+    else:                                              # 'u', or 'n' (Condition 5.a unproven): no claim
+        expect(d == depth, f"{where}: {'undecided' if symbol == 'u' else 'unproven'} above the depth cap {depth}")
 
 
 def verify_family_content(content):

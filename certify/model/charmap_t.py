@@ -13,6 +13,11 @@ eigenvectors at four values of t and then checks, exactly and coefficient by coe
 i.e. B0 P0 = P0/2, B0 P1 + D P0 = P1/2, B0 P2 + D P1 = P2/2, D P2 = 0.  So, whatever the derivation, P(t) is
 an eigenvector of M(t) for 1/2 at every t where it is not 0, and where 1/2 is simple it is the
 eigenvector; the characteristic mesh is P(t) / P_37(t).
+
+For a box, M(t, u) = B0 + t Dt + u Du (two directions, :func:`box_half_eigenvector`), P(t, u) has total
+degree <= 2: the quadratic P along each axis, the coefficient of t u from one more exact eigenvector, and
+then the identity checked monomial by monomial, B0 P_m + Dt P_(m - (1, 0)) + Du P_(m - (0, 1)) = P_m / 2
+for every monomial m of degree <= 3 (:func:`_check_identity`, the same check for one direction).
 """
 
 from fractions import Fraction
@@ -23,24 +28,32 @@ from .poly import dot
 from .nets import V37
 from .topology import INDEX
 
-__all__ = ["affine_half_eigenvector", "block_at", "SAMPLES", "DEGREE", "tau_nets"]
+__all__ = ["affine_half_eigenvector", "block_at", "box_half_eigenvector", "box_nets", "SAMPLES", "DEGREE", "tau_nets"]
 
 DEGREE = 4        # the degree in t of omega^k P_idx(t) conj(P_37(t))
 
 SAMPLES = (Fraction(0), Fraction(1, 16), Fraction(-1, 16), Fraction(1, 32))   # where w(t) is computed
+CROSS_SAMPLE = (Fraction(1, 16), Fraction(1, 16))       # where w(t, u) gives the coefficient of t u
 
 
 def block_at(b0, b1, t):
     """The block B0 + t (B1 - B0), exactly."""
-    F = b0.field
-    T = F(Fraction(t))
-    return Block(b0.N, b0.nu, F, tuple(tuple(x + T * (y - x) for x, y in zip(r0, r1)) for r0, r1 in zip(b0.rows, b1.rows)))
+    return _combination(b0, [b1], [t])
 
 
-def _normalised(b0, b1, t):
-    """w(t): the eigenvector of 1/2 of B0 + t D with w_s = 1 (43 entries, the centre 0), or None."""
-    v = half_eigenvector(block_at(b0, b1, t)).values
+def _combination(b0, b1s, point):
+    """The block B0 + sum_v point_v (B1_v - B0), exactly."""
     F = b0.field
+    X = [F(Fraction(x)) for x in point]
+    rows = [tuple(x + sum((T * (b1.rows[i][j] - x) for T, b1 in zip(X, b1s)), F.zero) for j, x in enumerate(r0))
+            for i, r0 in enumerate(b0.rows)]
+    return Block(b0.N, b0.nu, F, tuple(rows))
+
+
+def _normalised(block):
+    """w: the eigenvector of 1/2 of the block with w_s = 1 (43 entries, the centre 0), or None."""
+    v = half_eigenvector(block).values
+    F = block.field
     if v is None or v[INDEX[(1, 0)] - 1].is_zero():
         return None
     inv = F.one / v[INDEX[(1, 0)] - 1]
@@ -62,7 +75,7 @@ def affine_half_eigenvector(b0, b1):
     """(P0, P1, P2), each 43 exact entries (index 0 the centre), with (B0 + t D) P(t) = P(t) / 2 identically
     and P_s(t) = 1 + delta t; ValueError with the reason if there is no such quadratic P."""
     F = b0.field
-    ws = [_normalised(b0, b1, t) for t in SAMPLES]
+    ws = [_normalised(block_at(b0, b1, t)) for t in SAMPLES]
     if any(w is None for w in ws):
         raise ValueError("no simple eigenvalue 1/2 with w_s != 0 at a sample t")
     delta = _delta(ws, F)
@@ -75,8 +88,29 @@ def affine_half_eigenvector(b0, b1):
     q2 = [(y - x) / b for x, y in zip(P0, vals[2])]                 # = P1 + P2 t2
     P2 = [(u - v) / (a - b) for u, v in zip(q1, q2)]
     P1 = [u - p * a for u, p in zip(q1, P2)]
-    _check_identity(b0, b1, (P0, P1, P2))
+    _check_identity(b0, [b1], {(0,): P0, (1,): P1, (2,): P2})
     return P0, P1, P2
+
+
+def box_half_eigenvector(b0, bt, bu):
+    """{(i, j): P_ij}, each 43 exact entries, the coefficients of t^i u^j (i + j <= 2) of P(t, u) with
+    (B0 + t Dt + u Du) P(t, u) = P(t, u) / 2 identically (Dt = bt - B0, Du = bu - B0) and P_s(t, u) =
+    1 + delta_t t + delta_u u; ValueError with the reason if there is no such P (module docstring)."""
+    F = b0.field
+    (P0, P1, P2), (Q0, Q1, Q2) = affine_half_eigenvector(b0, bt), affine_half_eigenvector(b0, bu)
+    if P0 != Q0:
+        raise ValueError("the eigenvectors along t and along u differ at (0, 0)")
+    s, (a, b) = INDEX[(1, 0)], CROSS_SAMPLE
+    w = _normalised(_combination(b0, [bt, bu], (a, b)))
+    if w is None:
+        raise ValueError(f"no simple eigenvalue 1/2 with w_s != 0 at (t, u) = ({a}, {b})")
+    d = F.one + P1[s] * F(a) + Q1[s] * F(b)                       # P_s(a, b)
+    A, B = F(a), F(b)
+    X = [(x * d - (p0 + A * p1 + A * A * p2 + B * q1 + B * B * q2)) / (A * B)
+         for x, p0, p1, p2, q1, q2 in zip(w, P0, P1, P2, Q1, Q2)]
+    P = {(0, 0): P0, (1, 0): P1, (2, 0): P2, (0, 1): Q1, (0, 2): Q2, (1, 1): X}
+    _check_identity(b0, [bt, bu], P)
+    return P
 
 
 def _apply(block, vec):
@@ -84,32 +118,65 @@ def _apply(block, vec):
     return [dot(F, ((e, x) for e, x in zip(row, vec) if not e.is_zero() and not x.is_zero())) for row in block.rows]
 
 
-def _check_identity(b0, b1, P):
-    """The four coefficient identities of (B0 + t D) P(t) = P(t) / 2, exactly; ValueError if one fails."""
+def _check_identity(b0, b1s, P):
+    """(B0 + sum_v x_v D_v) P(x) = P(x) / 2 monomial by monomial (D_v = b1s[v] - B0; P = {exponents: vector}):
+    B0 P_m + sum_v D_v P_(m - e_v) = P_m / 2 for every monomial m of P and of x_v P, exactly; ValueError if
+    one fails."""
     F = b0.field
     half = F(Fraction(1, 2))
-    D = Block(b0.N, b0.nu, F, tuple(tuple(y - x for x, y in zip(r0, r1)) for r0, r1 in zip(b0.rows, b1.rows)))
-    P0, P1, P2 = P
-    zero = [F.zero] * len(P0)
-    for k, (left, right) in enumerate(((P0, zero), (P1, P0), (P2, P1), (zero, P2))):
-        lhs = [x + y for x, y in zip(_apply(b0, left), _apply(D, right))]
+    Ds = [Block(b0.N, b0.nu, F, tuple(tuple(y - x for x, y in zip(r0, r1)) for r0, r1 in zip(b0.rows, b1.rows)))
+          for b1 in b1s]
+    unit = [tuple(int(v == w) for w in range(len(b1s))) for v in range(len(b1s))]
+    zero = [F.zero] * 43
+    shift = lambda m, e, sign: tuple(x + sign * y for x, y in zip(m, e))        # noqa: E731
+    for m in sorted(set(P) | {shift(m, e, 1) for m in P for e in unit}):
+        left = P.get(m, zero)
+        lhs = _apply(b0, left)
+        for D, e in zip(Ds, unit):
+            lhs = [x + y for x, y in zip(lhs, _apply(D, P.get(shift(m, e, -1), zero)))]
         if lhs != [x * half for x in left]:
-            raise ValueError(f"(B0 + t D) P(t) = P(t)/2 fails at t^{k}: the eigenvector is not quadratic in t")
+            raise ValueError(f"(B0 + t D) P(t) = P(t)/2 fails at the monomial of exponents {m}: the eigenvector is "
+                             "not quadratic in t")
 
 
 def _mul(p, q, F):
-    out = [F.zero] * (len(p) + len(q) - 1)
-    for i, x in enumerate(p):
-        for j, y in enumerate(q):
-            out[i + j] = out[i + j] + x * y
+    """The product of two polynomials {exponents: element}."""
+    out = {}
+    for m, x in p.items():
+        for n, y in q.items():
+            k = tuple(a + b for a, b in zip(m, n))
+            out[k] = out.get(k, F.zero) + x * y
     return out
 
 
-def _taylor(c, a, w, F):
-    """The coefficients in tau of sum_k c_k (a + w tau)^k (a, w rationals), exactly."""
+def _substitute(p, origin, widths, F):
+    """The polynomial {exponents: element} at x_v = origin_v + widths_v tau_v (rationals), as a polynomial in
+    tau, exactly (binomial expansion of each power)."""
     from math import comb
-    return [sum((c[k] * F(comb(k, j) * a ** (k - j) * w ** j) for k in range(j, len(c))), F.zero)
-            for j in range(len(c))]
+    out = {}
+    for m, c in p.items():
+        terms = {(): c}
+        for e, a, w in zip(m, origin, widths):
+            terms = {k + (j,): x * F(comb(e, j) * a ** (e - j) * w ** j) for k, x in terms.items() for j in range(e + 1)}
+        for k, x in terms.items():
+            out[k] = out.get(k, F.zero) + x
+    return out
+
+
+def _mesh(P, N, origin, widths, scale_exp):
+    """{(k, idx): {exponents: element}}: 2^-scale_exp omega^k P_idx(x) conj(P_37(x)) at x = origin + widths tau,
+    for every net key of :func:`certify.model.nets.net_keys` (the centre 0: an empty polynomial)."""
+    from .nets import net_keys
+    F = next(iter(P.values()))[0].field
+    conj37 = {m: p[V37].conj() for m, p in P.items()}
+    scale = F(Fraction(2) ** -scale_exp)
+    origin, widths = [Fraction(x) for x in origin], [Fraction(x) for x in widths]
+    out = {}
+    for k, idx in net_keys():
+        rot = F.zeta(F.M // N * k) * scale
+        out[(k, idx)] = {} if idx == 0 else _substitute(_mul({m: rot * p[idx] for m, p in P.items()}, conj37, F),
+                                                        origin, widths, F)
+    return out
 
 
 def tau_nets(P, N, a, w, scale_exp):
@@ -118,15 +185,18 @@ def tau_nets(P, N, a, w, scale_exp):
     2^-scale_exp omega^k P_idx(t) conj(P_37(t)) at t = a + w tau (a, w rationals, t real; omega = zeta_N).
     By the positive factor 2^-scale_exp |P_37(t)|^-2 these are the normalised characteristic mesh's points,
     whose x and y parts are the nets of Condition 5.a (invariant under a positive factor)."""
-    from .nets import net_keys
     F = P[0][0].field
-    conj37 = [p[V37].conj() for p in P]
-    scale = F(Fraction(2) ** -scale_exp)
-    out = {}
-    for k, idx in net_keys():
-        if idx == 0:
-            out[(k, idx)] = [F.zero] * (DEGREE + 1)
-            continue
-        rot = F.zeta(F.M // N * k) * scale
-        out[(k, idx)] = _taylor(_mul([rot * p[idx] for p in P], conj37, F), Fraction(a), Fraction(w), F)
-    return out
+    mesh = _mesh({(i,): p for i, p in enumerate(P)}, N, (a,), (w,), scale_exp)
+    return {key: [poly.get((j,), F.zero) for j in range(DEGREE + 1)] for key, poly in mesh.items()}
+
+
+def box_nets(P, N, box, scale_exp):
+    """(monomials, {(k, idx): [c_m for m in monomials]}) for the box {"t": (t0, t1), "u": (u0, u1)} and P of
+    :func:`box_half_eigenvector`: the exact coefficients of tau^i sigma^j in 2^-scale_exp omega^k P_idx(t, u)
+    conj(P_37(t, u)) at t = t0 + (t1 - t0) tau, u = u0 + (u1 - u0) sigma; ``monomials`` are (0, 0) and the
+    (i, j) with a nonzero coefficient at some key, in increasing order (a zero coefficient bounds nothing)."""
+    F = P[(0, 0)][0].field
+    (t0, t1), (u0, u1) = box["t"], box["u"]
+    mesh = _mesh(P, N, (t0, u0), (t1 - t0, u1 - u0), scale_exp)
+    monomials = [(0, 0)] + sorted({m for poly in mesh.values() for m, c in poly.items() if m != (0, 0) and not c.is_zero()})
+    return monomials, {key: [poly.get(m, F.zero) for m in monomials] for key, poly in mesh.items()}
