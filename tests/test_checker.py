@@ -153,7 +153,7 @@ def verify_many(paths, capsys):
 def test_whole_archive_verifies(capsys):
     code, out = verify(ARCHIVE, capsys)
     assert code == 0, out
-    assert "167 of 167 certificates verified" in out      # 142 valences, the threshold, 24 family certificates
+    assert "170 of 170 certificates verified" in out      # 142 valences, the threshold, 27 family certificates
 
 
 def test_summary_cannot_claim_what_the_claims_do_not_prove(certs, tmp_path, capsys):

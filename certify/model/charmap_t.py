@@ -151,10 +151,12 @@ def _mul(p, q, F):
 
 def _substitute(p, origin, widths, F):
     """The polynomial {exponents: element} at x_v = origin_v + widths_v tau_v (rationals), as a polynomial in
-    tau, exactly (binomial expansion of each power)."""
+    tau, exactly (binomial expansion of each power; zero coefficients skipped)."""
     from math import comb
     out = {}
     for m, c in p.items():
+        if c.is_zero():
+            continue
         terms = {(): c}
         for e, a, w in zip(m, origin, widths):
             terms = {k + (j,): x * F(comb(e, j) * a ** (e - j) * w ** j) for k, x in terms.items() for j in range(e + 1)}
@@ -165,17 +167,24 @@ def _substitute(p, origin, widths, F):
 
 def _mesh(P, N, origin, widths, scale_exp):
     """{(k, idx): {exponents: element}}: 2^-scale_exp omega^k P_idx(x) conj(P_37(x)) at x = origin + widths tau,
-    for every net key of :func:`certify.model.nets.net_keys` (the centre 0: an empty polynomial)."""
+    for every net key of :func:`certify.model.nets.net_keys` (the centre 0: an empty polynomial).  The
+    substitution is a ring homomorphism commuting with conjugation (origin, widths rational): each P_idx is
+    substituted once and the products formed after."""
     from .nets import net_keys
     F = next(iter(P.values()))[0].field
-    conj37 = {m: p[V37].conj() for m, p in P.items()}
-    scale = F(Fraction(2) ** -scale_exp)
     origin, widths = [Fraction(x) for x in origin], [Fraction(x) for x in widths]
-    out = {}
+    at = [_substitute({m: p[idx] for m, p in P.items()}, origin, widths, F) for idx in range(43)]
+    conj37 = {m: c.conj() for m, c in at[V37].items()}
+    scale = F(Fraction(2) ** -scale_exp)
+    products, out = {}, {}
     for k, idx in net_keys():
+        if idx == 0:
+            out[(k, idx)] = {}
+            continue
+        if idx not in products:
+            products[idx] = _mul(at[idx], conj37, F)
         rot = F.zeta(F.M // N * k) * scale
-        out[(k, idx)] = {} if idx == 0 else _substitute(_mul({m: rot * p[idx] for m, p in P.items()}, conj37, F),
-                                                        origin, widths, F)
+        out[(k, idx)] = {m: rot * c for m, c in products[idx].items()}
     return out
 
 
