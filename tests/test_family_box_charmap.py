@@ -204,3 +204,28 @@ def test_charmap_records_where_block_1_does_not_move_are_refused():
     content.pop("charmap")
     content["tree"] = content["tree"].replace("u", "n", 1).replace("c", "n", 1)
     assert "tree: " in family_refusal(content)
+
+
+def test_a_two_parameter_file_whose_block_1_moves(tmp_path, capsys):
+    """novara-romani-tu.toml with its t along the mode nu = 1 (depth 2, N = 7): certify family writes a box
+    certificate with Condition 5.a records, the checker replays it (translated from the file, the
+    characteristic map moving), and the table and the JSON have the unproven column."""
+    from certify.family_cli import family_main
+    text = (ROOT / "schemes" / "families" / "novara-romani-tu.toml").read_text()
+    for old, new in (("t*cos(2*pi*2*(j-1)/N)", "t*cos(2*pi*(j-1)/N)"), ("t*cos(2*pi*2/N)", "t*cos(2*pi/N)"),
+                     ("t*cos(2*pi*2*(N-1)/N)", "t*cos(2*pi*(N-1)/N)"), ('t = ["-1/4", "1/32"]', 't = ["-1/64", "1/32"]'),
+                     ("depth = 6", "depth = 2")):
+        assert old in text, old
+        text = text.replace(old, new)
+    path = tmp_path / "tu1.toml"
+    path.write_text(text)
+    assert family_main(["--scheme", str(path), "--N", "7", "--out", str(tmp_path / "out"), "--table", "md"]) == 0
+    out = capsys.readouterr().out
+    assert "| N | certified | failing | undecided | 5.a unproven |" in out
+    cert = tmp_path / "out" / "families" / "novara-romani-tu" / "N007.json"
+    from certify.check.replay_family import verify_family_file
+    line = verify_family_file(cert).line()
+    assert "the characteristic map moves: Condition 5.a replayed on" in line and "translated from its [parameters] file" in line
+    assert family_main(["--scheme", str(path), "--N", "7", "--json"]) == 0
+    row = json.loads(capsys.readouterr().out)
+    assert set(row["area"]) == set(row["sub_boxes"]) == set("cfun")
