@@ -133,6 +133,10 @@ def analyse_box(scheme, deltas, box, N, max_depth=10, name="family", depth=DEFAU
     charmap = None if out.charmap is None else (lambda sub: _charmap_trees(out.charmap, N, sub))
     out.tree, out.fails, out.leaves, out.records = _quadtree([(c, C0, s) for _, _, _, s, c, C0 in k3], box, depth,
                                                              charmap)
+    from .check.replay_family import MAX_BOX_CHARMAP
+    if out.records is not None and len(out.records) > MAX_BOX_CHARMAP:
+        raise FamilyError(f"N = {N}: {len(out.records)} certified sub-boxes with Condition 5.a records exceed the "
+                          f"checker's bound {MAX_BOX_CHARMAP}; use a smaller depth or box")
     return out
 
 

@@ -188,6 +188,7 @@ def test_an_unproven_sub_box_claimed_certified_is_refused():
     (lambda c: c["charmap"][0].__setitem__("extra", 1), "charmap[0] (sub-box"),
     (lambda c: c["charmap"][0]["trees"].__setitem__(0, "2"), "trees[0]"),
     (lambda c: c.__setitem__("tree", "n"), "unproven above the depth cap 5"),
+    (lambda c: c.__setitem__("charmap", c["charmap"] * 14), "charmap: 1092 entries exceed the limit 1024"),
 ])
 def test_forged_charmap_records_are_refused(edit, message):
     content = _content(5)
@@ -229,3 +230,20 @@ def test_a_two_parameter_file_whose_block_1_moves(tmp_path, capsys):
     assert family_main(["--scheme", str(path), "--N", "7", "--json"]) == 0
     row = json.loads(capsys.readouterr().out)
     assert set(row["area"]) == set(row["sub_boxes"]) == set("cfun")
+
+
+def test_the_producer_keeps_to_the_checkers_bound_on_records(monkeypatch):
+    """More certified sub-boxes with Condition 5.a records than the checker reads (MAX_BOX_CHARMAP, here
+    lowered to 0) is a one-line refusal naming the bound, not a certificate the checker would refuse; at
+    the bound the box is analysed (one certified sub-box, the whole small box, with its record)."""
+    from certify.check import replay_family as RF
+    from certify.family import FamilyError
+    from certify.family_box import analyse_box
+    monkeypatch.setattr(RF, "MAX_BOX_CHARMAP", 0)
+    box = {"t": ("-1/128", "1/128"), "u": ("-1/128", "1/128")}
+    with pytest.raises(FamilyError, match="N = 5: 1 certified sub-boxes with Condition 5.a records exceed the "
+                                          "checker's bound 0; use a smaller depth or box"):
+        analyse_box(NR, DELTAS, box, 5, name="small", depth=1)
+    monkeypatch.setattr(RF, "MAX_BOX_CHARMAP", 1)
+    r = analyse_box(NR, DELTAS, box, 5, name="small", depth=1)
+    assert [v for *_, v in r.leaves] == ["c"] and len(r.records) == 1 and len(r.records[0]["trees"]) == 24

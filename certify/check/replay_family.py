@@ -540,6 +540,7 @@ def _box(content, scheme, w0, w1s, N, name, box, depth):
 
 
 MAX_BOX_TREE = 1 << 22        # characters of a recorded quadtree (a full tree of depth 10 has about 1.4e6)
+MAX_BOX_CHARMAP = 1024        # Condition 5.a records of a box (each costs the exact nets of its sub-box, ~20 ms)
 BOX_VERDICTS = {"c": "certified", "f": "fails", "u": "undecided", "n": UNPROVEN}
 
 
@@ -548,7 +549,7 @@ def _box_tree(content, box, depth, conds, moving, charmap=None):
     ``charmap`` every 'c' leaf takes the next record of ``content["charmap"]`` (its Condition 5.a)."""
     tree = string(content["tree"], "tree", max_len=MAX_BOX_TREE, alphabet="1cfun" if charmap else "1cfu")
     fails = array(content["fails"], "fails", max_len=MAX_BOX_TREE)
-    records = array(content["charmap"], "charmap", max_len=MAX_BOX_TREE) if charmap else []
+    records = array(content["charmap"], "charmap", max_len=MAX_BOX_CHARMAP) if charmap else []
     pos, used, done, leaves = 0, 0, 0, []
     stack = [(box["t"][0], box["t"][1], box["u"][0], box["u"][1], 0)]
     while stack:
