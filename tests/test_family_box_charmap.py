@@ -247,3 +247,107 @@ def test_the_producer_keeps_to_the_checkers_bound_on_records(monkeypatch):
     monkeypatch.setattr(RF, "MAX_BOX_CHARMAP", 1)
     r = analyse_box(NR, DELTAS, box, 5, name="small", depth=1)
     assert [v for *_, v in r.leaves] == ["c"] and len(r.records) == 1 and len(r.records[0]["trees"]) == 24
+
+
+def _moved(b0, entries):
+    """The block b0 with the rational ``entries`` {(r, q): d} added (synthetic; block 1's K3 is {2, 4, 5, 6},
+    the piece of 1/2 is {1, 3}, the source s = 1)."""
+    from certify.model.blocks import Block
+    F = b0.field
+    rows = [list(r) for r in b0.rows]
+    for (r, q), d in entries.items():
+        rows[r][q] += F(d)
+    return Block(b0.N, b0.nu, F, tuple(tuple(r) for r in rows))
+
+
+def test_a_quadratic_eigenvector_is_found_and_normalised_at_the_source():
+    """Synthetic directions moving K3's diagonal entry (2, 2) and couplings from the piece of 1/2 into other
+    rows of K3 make P genuinely quadratic (P2, Q2 and the t u coefficient nonzero): it is still found, it is
+    normalised at the source (P_s(t, u) = 1 + delta_t t + delta_u u with both deltas nonzero), and
+    P / P_37 is the exact eigenvector off the samples (N = 7)."""
+    b0 = fourier_block(NR.weights(7), 1)
+    F, s = b0.field, 1
+    bt = _moved(b0, {(2, 2): Fr(1, 8), (4, 1): Fr(1, 8)})
+    bu = _moved(b0, {(2, 2): Fr(-1, 16), (6, 3): Fr(1, 16)})
+    P0, P1, P2 = affine_half_eigenvector(b0, bt)
+    assert P0[s] == F.one and not P1[s].is_zero() and P2[s].is_zero() and any(not x.is_zero() for x in P2)
+    P = box_half_eigenvector(b0, bt, bu)
+    assert all(any(not x.is_zero() for x in P[m]) for m in ((0, 2), (1, 1), (2, 0), (0, 1)))
+    assert P[(0, 0)][s] == F.one and not P[(0, 1)][s].is_zero()
+    assert all(P[m][s].is_zero() for m in ((2, 0), (1, 1), (0, 2)))
+    for t, u in ((Fr(1, 7), Fr(-1, 9)), (Fr(-1, 5), Fr(1, 3))):
+        value = _value(P, F, t, u)
+        v = half_eigenvector(_combination(b0, [bt, bu], (t, u))).values
+        assert [x / value[V37] for x in value[1:]] == list(v)
+
+
+def test_substitute_is_the_exact_expansion():
+    """_substitute of 3 + 2 x - x^2 y + 5 y^2 at x = 1/2 + 3 tau, y = -1 + 1/4 sigma, against the expansion by
+    hand."""
+    from certify.model.charmap_t import _substitute
+    F = fourier_block(NR.weights(5), 1).field
+    p = {(0, 0): F(3), (1, 0): F(2), (2, 1): F(-1), (0, 2): F(5)}
+    got = _substitute(p, (Fr(1, 2), Fr(-1)), (Fr(3), Fr(1, 4)), F)
+    x, y = {(0, 0): Fr(1, 2), (1, 0): Fr(3)}, {(0, 0): Fr(-1), (0, 1): Fr(1, 4)}
+
+    def mul(a, b):
+        out = {}
+        for m, c in a.items():
+            for n, d in b.items():
+                k = (m[0] + n[0], m[1] + n[1])
+                out[k] = out.get(k, 0) + c * d
+        return out
+    want = {(0, 0): Fr(3)}
+    for coeff, poly in ((2, x), (-1, mul(mul(x, x), y)), (5, mul(y, y))):
+        for m, c in poly.items():
+            want[m] = want.get(m, 0) + coeff * c
+    assert {m: c for m, c in got.items() if not c.is_zero()} == {m: F(c) for m, c in want.items() if c}
+
+
+def test_why_no_polynomial_eigenvector_is_found(monkeypatch):
+    """No simple 1/2 (half_eigenvector gives no vector) at a sample, or at the cross sample of a box: a
+    ValueError naming where; the checker's replay wraps the reason as 'block 1 moves, but ...'."""
+    import certify.model.charmap_t as CT
+    from certify.check import replay_family as RF
+    from certify.check.errors import CheckFailure
+    b0, bt, bu = _blocks(7)
+    real = CT.half_eigenvector
+    monkeypatch.setattr(CT, "half_eigenvector", lambda b: type("R", (), {"values": None})())
+    with pytest.raises(ValueError, match="^no simple eigenvalue 1/2 with w_s != 0 at a sample t$"):
+        affine_half_eigenvector(b0, bt)
+    calls = []
+    monkeypatch.setattr(CT, "half_eigenvector", lambda b: calls.append(1) or (real(b) if len(calls) <= 8 else
+                                                                                 type("R", (), {"values": None})()))
+    with pytest.raises(ValueError, match=r"^no simple eigenvalue 1/2 with w_s != 0 at \(t, u\) = \(1/16, 1/16\)$"):
+        box_half_eigenvector(b0, bt, bu)
+    monkeypatch.setattr(CT, "half_eigenvector", real)
+
+    def refuse(*blocks):
+        raise ValueError("the reason")
+    for name, make in (("affine_half_eigenvector", lambda: RF._charmap(NR.weights(7), NR.weights(7), 7)),
+                       ("box_half_eigenvector", lambda: RF._box_charmap(NR.weights(7), [NR.weights(7)] * 2, 7))):
+        monkeypatch.setattr(RF, name, refuse)
+        with pytest.raises(CheckFailure, match="^block 1 moves, but the reason$"):
+            make()
+
+
+def test_the_ok_line_of_a_box_whose_block_1_moves():
+    from certify.check.replay_family import verify_family_file
+    line = verify_family_file(CERTS / "N005.json").line()
+    assert line == ("OK family novara-romani-gamma1-beta1-box (novara-romani + t Delta_t + u Delta_u, Delta sha256 "
+                    "7173e7e78bd81b1d, the characteristic map moves: Condition 5.a replayed on 78 sub-boxes) N=5: "
+                    "78 certified, 8 failing, 32 undecided, 21 unproven (Condition 5.a) sub-boxes")
+
+
+def test_the_ok_lines_of_one_parameter_families_in_full():
+    """The OK line of an affine family whose block 1 moves (its segments joined by ', ', Delta's digest in 16
+    hex digits, 't-pieces'), and of one translated from a [parameters] file."""
+    from certify.check.replay_family import verify_family_file
+    families = ROOT / "certificates" / "families"
+    assert verify_family_file(families / "novara-romani-mode1" / "N005.json").line() == (
+        "OK family novara-romani-mode1 (novara-romani + t Delta, Delta sha256 d37a1060674b42fb, the characteristic "
+        "map moves: Condition 5.a replayed on 1 t-pieces) N=5: certified [-1/64, 6299/262144], undecided "
+        "[6299/262144, 25197/1048576], fails [25197/1048576, 1/32]")
+    assert verify_family_file(families / "novara-romani-t" / "N005.json").line() == (
+        "OK family novara-romani-t (novara-romani-t-at-t0 + t Delta, Delta sha256 505ac68f40f0c0fd, translated from "
+        "its [parameters] file) N=5: certified [-1/16, 1/32]")

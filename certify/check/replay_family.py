@@ -485,14 +485,14 @@ def _trees_replay(nets):
         K = len(next(iter(coeffs.values())))
         grid = {}
         for n, ((a, b), coord) in enumerate(CHECKS):
-            lo = [[[0] * 6 for _ in range(6)] for _ in range(K)]
-            hi = [[[0] * 6 for _ in range(6)] for _ in range(K)]
-            for m, row in enumerate(net_layout(a, b)):
-                for col, key in enumerate(row):
+            cells = []                                   # cells[m][col][j]: the interval of coefficient j
+            for row in net_layout(a, b):
+                for key in row:
                     if (key, coord) not in grid:
                         grid[(key, coord)] = [grid_interval(c, coord) for c in coeffs[key]]
-                    for j, (x, y) in enumerate(grid[(key, coord)]):
-                        lo[j][m][col], hi[j][m][col] = x, y
+                cells.append([grid[(key, coord)] for key in row])
+            lo = [[[cell[j][0] for cell in row] for row in cells] for j in range(K)]
+            hi = [[[cell[j][1] for cell in row] for row in cells] for j in range(K)]
             replay_tree(recs[n], lo, hi, poly_net_passes, poly_refine_children, f"{what}: Condition 5.a, check {n}")
     return replay
 

@@ -97,9 +97,7 @@ def box_half_eigenvector(b0, bt, bu):
     (B0 + t Dt + u Du) P(t, u) = P(t, u) / 2 identically (Dt = bt - B0, Du = bu - B0) and P_s(t, u) =
     1 + delta_t t + delta_u u; ValueError with the reason if there is no such P (module docstring)."""
     F = b0.field
-    (P0, P1, P2), (Q0, Q1, Q2) = affine_half_eigenvector(b0, bt), affine_half_eigenvector(b0, bu)
-    if P0 != Q0:
-        raise ValueError("the eigenvectors along t and along u differ at (0, 0)")
+    (P0, P1, P2), (_, Q1, Q2) = affine_half_eigenvector(b0, bt), affine_half_eigenvector(b0, bu)   # P0 both times
     s, (a, b) = INDEX[(1, 0)], CROSS_SAMPLE
     w = _normalised(_combination(b0, [bt, bu], (a, b)))
     if w is None:

@@ -98,7 +98,10 @@ class CyclotomicField:
         return CyclotomicNumber(self, fmpq_poly([fmpq(p, q) for p, q in pairs]) % self.modulus)
 
     def zeta(self, k):
-        """zeta_M^k for any integer k (exact); kept once formed (:meth:`_keep`)."""
+        """zeta_M^k for any integer k (exact; anything else, a float included, is a TypeError); kept once
+        formed (:meth:`_keep`)."""
+        if type(k) is not int:
+            raise TypeError(f"zeta: the exponent must be an int, not {type(k).__name__}")
         k %= self.M
         x = self._cache.get(k)
         if x is None:
