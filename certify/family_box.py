@@ -130,7 +130,7 @@ def analyse_box(scheme, deltas, box, N, max_depth=10, name="family", depth=DEFAU
         if not admissible(c, C0):
             out.why = f"C_{nu} of {scheme.name} itself is on the boundary of the admissible region"
             return out
-    charmap = None if out.charmap is None else (lambda sub: _charmap_trees(out.charmap, N, sub))
+    charmap = None if out.charmap is None else _CharmapTrees(out.charmap, N)
     out.tree, out.fails, out.leaves, out.records = _quadtree([(c, C0, s) for _, _, _, s, c, C0 in k3], box, depth,
                                                              charmap)
     from .check.replay_family import MAX_BOX_CHARMAP
@@ -140,9 +140,22 @@ def analyse_box(scheme, deltas, box, N, max_depth=10, name="family", depth=DEFAU
     return out
 
 
-def _charmap_trees(P, N, sub):
-    from .regularity_t import box_trees
-    return box_trees(P, N, sub, CHARMAP_DEPTH)
+class _CharmapTrees:
+    """sub-box -> (scale, trees or None) of :func:`certify.regularity_t.box_trees`, at most MAX_ATTEMPTS times
+    (then a FamilyError: the time of a box is bounded, each attempt costing up to a valence's 5.a)."""
+
+    MAX_ATTEMPTS = 4096
+
+    def __init__(self, P, N):
+        self.P, self.N, self.attempts = P, N, 0
+
+    def __call__(self, sub):
+        from .regularity_t import box_trees
+        self.attempts += 1
+        if self.attempts > self.MAX_ATTEMPTS:
+            raise FamilyError(f"N = {self.N}: Condition 5.a tried on more than {self.MAX_ATTEMPTS} sub-boxes; "
+                              "use a smaller depth or box")
+        return box_trees(self.P, self.N, sub, CHARMAP_DEPTH)
 
 
 def _corner_state(moving, t, u):

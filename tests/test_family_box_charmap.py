@@ -249,6 +249,17 @@ def test_the_producer_keeps_to_the_checkers_bound_on_records(monkeypatch):
     assert [v for *_, v in r.leaves] == ["c"] and len(r.records) == 1 and len(r.records[0]["trees"]) == 24
 
 
+def test_the_producers_attempts_at_condition_5a_are_bounded(monkeypatch):
+    """A box needing more Condition 5.a attempts than MAX_ATTEMPTS (here 3: the unproven corner of the
+    showcase splits further) stops with a one-line refusal naming the bound."""
+    from certify.family import FamilyError
+    from certify.family_box import _CharmapTrees, analyse_box
+    monkeypatch.setattr(_CharmapTrees, "MAX_ATTEMPTS", 3)
+    box = {"t": ("-1/64", "1/32"), "u": ("-1/32", "1/32")}
+    with pytest.raises(FamilyError, match="^N = 5: Condition 5.a tried on more than 3 sub-boxes; use a smaller depth or box$"):
+        analyse_box(NR, DELTAS, box, 5, name="small", depth=3)
+
+
 def _moved(b0, entries):
     """The block b0 with the rational ``entries`` {(r, q): d} added (synthetic; block 1's K3 is {2, 4, 5, 6},
     the piece of 1/2 is {1, 3}, the source s = 1)."""
