@@ -180,9 +180,10 @@ def test_an_unproven_sub_box_claimed_certified_is_refused():
 
 
 @pytest.mark.parametrize("edit, message", [
-    (lambda c: c["charmap"].pop(), "charmap: fewer records than certified leaves"),
-    (lambda c: c["charmap"].append(c["charmap"][0]), "charmap: more records than certified leaves"),
-    (lambda c: c.pop("charmap"), "charmap: recorded exactly when block 1 moves"),
+    (lambda c: c["charmap"].pop(), "=charmap: fewer records than certified leaves"),
+    (lambda c: c["charmap"].append(c["charmap"][0]), "=charmap: more records than certified leaves"),
+    (lambda c: c.pop("charmap"), "=charmap: recorded exactly when block 1 moves"),
+    (lambda c: c.__setitem__("tree", c["tree"].replace("n", "X", 1)), "=tree: the symbol 'X' (position 5) is not one of '1cfun'"),
     (lambda c: c["charmap"][0].__setitem__("scale", 65), "charmap[0] (sub-box"),
     (lambda c: c["charmap"][0]["trees"].pop(), "trees: 23 entries, 24 required"),
     (lambda c: c["charmap"][0].__setitem__("extra", 1), "charmap[0] (sub-box"),
@@ -191,9 +192,11 @@ def test_an_unproven_sub_box_claimed_certified_is_refused():
     (lambda c: c.__setitem__("charmap", c["charmap"] * 14), "charmap: 1092 entries exceed the limit 1024"),
 ])
 def test_forged_charmap_records_are_refused(edit, message):
+    """Each forgery refused; a message starting with '=' is the whole message."""
     content = _content(5)
     edit(content)
-    assert message in family_refusal(content)
+    got = family_refusal(content)
+    assert (got == message[1:]) if message.startswith("=") else (message in got)
 
 
 def test_charmap_records_where_block_1_does_not_move_are_refused():
@@ -362,3 +365,50 @@ def test_the_ok_lines_of_one_parameter_families_in_full():
     assert verify_family_file(families / "novara-romani-t" / "N005.json").line() == (
         "OK family novara-romani-t (novara-romani-t-at-t0 + t Delta, Delta sha256 505ac68f40f0c0fd, translated from "
         "its [parameters] file) N=5: certified [-1/16, 1/32]")
+
+
+def test_a_box_moving_only_couplings_of_block_1():
+    """Gamma mode 2 in t and beta mode 1 in u (N = 5, depth 1): block 1 moves only couplings (no K3 of block 1
+    moves), which still moves the characteristic map: the certificate records Condition 5.a and replays."""
+    from certify.check.replay_family import verify_family_content
+    from certify.family_box import analyse_box, box_certificate
+    deltas = {"t": {"gamma": {"default": "cos(2*pi*2*(j-1)/N)"}}, "u": B1}
+    r = analyse_box(NR, deltas, {"t": ("-1/64", "1/64"), "u": ("-1/64", "1/64")}, 5, name="couplings", depth=1)
+    content = json.loads(json.dumps(box_certificate(r)))
+    assert 1 in content["moved"]["couplings"] and all(x["nu"] != 1 for x in content["moved"]["k3"])
+    assert len(content["charmap"]) == content["tree"].count("c") >= 1
+    check = verify_family_content(content)
+    assert check.charmap and "Condition 5.a replayed on" in check.line()
+
+
+def test_tau_nets_of_a_quadratic_eigenvector():
+    """tau_nets keeps all DEGREE + 1 = 5 coefficients: with the synthetic quadratic P (degree 4 nets) its value
+    at tau = 1/3 and 1 is 2^-e omega^k v_idx(t) |P_37(t)|^2 (N = 7, t in [-1/20, 1/20], e = 2)."""
+    from certify.model.charmap_t import DEGREE, block_at, tau_nets
+    b0 = fourier_block(NR.weights(7), 1)
+    b1 = _moved(b0, {(2, 2): Fr(1, 8), (4, 1): Fr(1, 8)})
+    P = affine_half_eigenvector(b0, b1)
+    F, a, w, e = b0.field, Fr(-1, 20), Fr(1, 10), 2
+    nets = tau_nets(P, 7, a, w, e)
+    assert all(len(cs) == DEGREE + 1 for cs in nets.values())
+    assert any(not cs[DEGREE].is_zero() for cs in nets.values())
+    for tau in (Fr(1, 3), Fr(1)):
+        t = a + w * tau
+        T, X = F(t), F(tau)
+        v = half_eigenvector(block_at(b0, b1, t)).values
+        p37 = P[0][V37] + T * P[1][V37] + T * T * P[2][V37]
+        factor = p37 * p37.conj() * F(Fr(1, 2 ** e))
+        for (k, idx), cs in nets.items():
+            value = sum((c * X ** j for j, c in enumerate(cs)), F.zero)
+            assert value == (F.zero if idx == 0 else F.zeta(F.M // 7 * k) * v[idx - 1] * factor), (k, idx, tau)
+
+
+def test_the_not_quadratic_message_in_full():
+    from certify.model.blocks import Block
+    b0 = fourier_block(NR.weights(7), 1)
+    b1 = _moved(b0, {(2, 2): Fr(1, 8), (4, 4): Fr(1, 8)})
+    assert isinstance(b1, Block)
+    with pytest.raises(ValueError) as info:
+        affine_half_eigenvector(b0, b1)
+    assert str(info.value) == ("(B0 + t D) P(t) = P(t)/2 fails at the monomial of exponents (1,): the eigenvector is "
+                               "not quadratic in t")

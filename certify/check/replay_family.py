@@ -530,9 +530,8 @@ def _box(content, scheme, w0, w1s, N, name, box, depth):
     moving = _recorded_moves(content, w0, w1s, N, _read_box_k3, charmap_ok=True)
     moved = content["moved"]                     # (now the classification of every block, exactly)
     charmap = _box_charmap(w0, w1s, N) if 1 in moved["couplings"] or any(x["nu"] == 1 for x in moved["k3"]) else None
-    expect(("charmap" in content) == (charmap is not None),
-           "charmap: recorded exactly when block 1 moves" if charmap is not None or "charmap" not in content
-           else "charmap: recorded, but block 1 does not move")
+    expect(("charmap" in content) == (charmap is not None), "charmap: recorded exactly when block 1 moves"
+           if charmap is not None else "charmap: recorded, but block 1 does not move")
     conds, moving = _conditions(moving) if moving else (None, [])
     leaves = _box_tree(content, box, depth, conds, moving, charmap)
     return FamilyCheck(scheme.name, AFFINE_BOX, name, N, leaves, folder=name, delta=content["family"]["delta"],

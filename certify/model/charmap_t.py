@@ -52,12 +52,11 @@ def _combination(b0, b1s, point):
 
 def _normalised(block):
     """w: the eigenvector of 1/2 of the block with w_s = 1 (43 entries, the centre 0), or None."""
-    v = half_eigenvector(block).values
-    F = block.field
-    if v is None or v[INDEX[(1, 0)] - 1].is_zero():
+    v, k = half_eigenvector(block).values, INDEX[(1, 0)] - 1      # (v has no centre entry)
+    if v is None or v[k].is_zero():
         return None
-    inv = F.one / v[INDEX[(1, 0)] - 1]
-    return [F.zero] + [x * inv for x in v]
+    inv = block.field.one / v[k]
+    return [block.field.zero] + [x * inv for x in v]
 
 
 def _delta(ws, F):
