@@ -72,19 +72,6 @@ def test_a_wrong_cross_coefficient_is_refused():
         _check_identity(b0, [bt, bu], forged)
 
 
-def test_a_block_whose_eigenvector_is_not_quadratic_is_refused():
-    """Two directions both moving two diagonal entries of K3 (synthetic blocks): refused with the reason."""
-    from certify.model.blocks import Block
-    b0 = fourier_block(NR.weights(7), 1)
-    F = b0.field
-    rows = [list(r) for r in b0.rows]
-    rows[2][2] += F(Fr(1, 8))
-    rows[4][4] += F(Fr(1, 8))
-    b1 = Block(7, 1, F, tuple(tuple(r) for r in rows))
-    with pytest.raises(ValueError, match="not quadratic in t"):
-        box_half_eigenvector(b0, b1, b1)
-
-
 @pytest.mark.parametrize("e", [0, 5])
 def test_the_box_coefficients_are_the_scaled_mesh(e):
     """box_nets at (tau, sigma) in {0, 1/2, 1}^2 is 2^-e omega^k v_idx(t, u) |P_37(t, u)|^2 with v the exact
@@ -404,11 +391,19 @@ def test_tau_nets_of_a_quadratic_eigenvector():
 
 
 def test_the_not_quadratic_message_in_full():
-    from certify.model.blocks import Block
+    """K3 moving in two diagonal entries (synthetic) makes det(1/2 I - K3(t)) quadratic: no quadratic P, for one
+    direction or two, refused with the whole message (the failing monomial named)."""
     b0 = fourier_block(NR.weights(7), 1)
     b1 = _moved(b0, {(2, 2): Fr(1, 8), (4, 4): Fr(1, 8)})
-    assert isinstance(b1, Block)
-    with pytest.raises(ValueError) as info:
-        affine_half_eigenvector(b0, b1)
-    assert str(info.value) == ("(B0 + t D) P(t) = P(t)/2 fails at the monomial of exponents (1,): the eigenvector is "
-                               "not quadratic in t")
+    for find in (lambda: affine_half_eigenvector(b0, b1), lambda: box_half_eigenvector(b0, b1, b1)):
+        with pytest.raises(ValueError) as info:
+            find()
+        assert str(info.value) == ("(B0 + t D) P(t) = P(t)/2 fails at the monomial of exponents (1,): the eigenvector "
+                                   "is not quadratic in t")
+
+
+def test_a_charmap_record_belongs_to_boxes_only():
+    """Only an affine-box certificate may carry ``charmap``: on a one-parameter family it is an unknown field."""
+    content = json.loads((ROOT / "certificates" / "families" / "novara-romani-mode1" / "N005.json").read_text())["certificate"]
+    content["charmap"] = []
+    assert family_refusal(content) == "content: unknown field(s) ['charmap']"
