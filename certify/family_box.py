@@ -26,7 +26,7 @@ Where they do not close, the sub-box is halved again; at the depth cap it is **u
 spectral conditions hold there, Condition 5.a is not proven; no claim).
 
 The certificate (schema ``certify-family/1``, kind ``affine-box``) records the quadtree in preorder ('1' split
-in the order (t low, u low), (t high, u low), (t low, u high), (t high, u high); 'c', 'f', 'u' leaves) and the
+in the order (t low, u low), (t high, u low), (t low, u high), (t high, u high); 'c', 'f', 'u', 'n' leaves) and the
 moving K3 that fails on each 'f' leaf, and where block 1 moves, for each 'c' leaf in preorder its
 Condition 5.a (``charmap``: scale and trees); :mod:`certify.check.replay_family` replays it.
 """
@@ -35,7 +35,7 @@ from dataclasses import dataclass, field as dc_field
 from fractions import Fraction
 
 from .condition4 import admissible, conditions_cC
-from .family import FamilyError, base_certificate, check_direction, classify, show_number
+from .family import CHARMAP_DEPTH, FamilyError, base_certificate, check_direction, classify, show_number
 from .model.blocks import fourier_sums
 from .model.family import AFFINE_BOX, PARAMETERS, ModeError, deltas_definition
 from .model.scheme import SchemeError, scheme_from_data
@@ -44,7 +44,6 @@ __all__ = ["BoxResult", "analyse_box", "box_certificate", "DEFAULT_DEPTH", "MAX_
 
 DEFAULT_DEPTH = 6        # levels of the quadtree (the box halved in both directions per level)
 MAX_DEPTH = 10
-CHARMAP_DEPTH = 14       # quadtree levels of Condition 5.a on a sub-box (certify.family.CHARMAP_DEPTH)
 VERDICTS = "cfun"        # certified, fails, undecided, unproven (Condition 5.a not proven; block 1 moves)
 
 

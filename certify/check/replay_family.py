@@ -42,6 +42,11 @@ segment's witness and near end decide it as for one piece; a4 of one strict sign
 every moving K3). With no moving K3: one certified segment, the box. An affine family may record its
 ``source``, the [parameters] file it was translated from: translated again (:func:`_source`), it must give the
 recorded Delta and box and, at t = 0, the base certificate's scheme.
+
+An ``affine-box`` family (S + t Delta_t + u Delta_u on a box, :mod:`certify.family_box`): the same steps with
+the joint classification, then the recorded quadtree, each leaf decided at its four corners (:func:`_box`);
+where block 1 moves, each certified leaf also replays Condition 5.a for every (t, u) of its sub-box
+(:func:`_box_charmap`), and a leaf at the depth cap may be unproven.
 """
 
 from fractions import Fraction
