@@ -407,3 +407,20 @@ def test_a_charmap_record_belongs_to_boxes_only():
     content = json.loads((ROOT / "certificates" / "families" / "novara-romani-mode1" / "N005.json").read_text())["certificate"]
     content["charmap"] = []
     assert family_refusal(content) == "content: unknown field(s) ['charmap']"
+
+
+@pytest.mark.parametrize("side", [0, 1])
+def test_the_replay_uses_both_ends_of_every_coefficient_interval(monkeypatch, side):
+    """With every coefficient interval widened on one side by 2^60 units (1/16), the genuine trees of the mode 1
+    family (N = 5) and of the box (N = 5) no longer close: the replay must refuse them.  A checker that read one
+    end twice (the interval collapsed to a point) would accept (mutant `_trees_replay` 53 of run 10b)."""
+    from certify.check import replay_family as RF
+    real = RF.grid_interval
+
+    def widened(value, coord):
+        lo, hi = real(value, coord)
+        return (lo - (1 << 60), hi) if side == 0 else (lo, hi + (1 << 60))
+    monkeypatch.setattr(RF, "grid_interval", widened)
+    for folder in ("novara-romani-mode1", "novara-romani-gamma1-beta1-box"):
+        content = json.loads((ROOT / "certificates" / "families" / folder / "N005.json").read_text())["certificate"]
+        assert "Condition 5.a, check" in family_refusal(content), folder
