@@ -79,3 +79,14 @@ def test_to_acb_contains_value():
         for prec in (30, 64, 200):
             assert contains(x.to_acb(prec), value)
     assert x.to_acb(200).real.rad() < 1e-55
+
+
+def test_zeta_takes_an_int_exponent_only():
+    """zeta_M^k for an int k (negative and beyond M reduced); a float, even an integral one, a Fraction or a bool
+    is a TypeError naming its type (a float exponent once reached it through `F.M / N`: mutation run 10)."""
+    F = field(12)
+    assert F.zeta(-1) == F.zeta(11) and F.zeta(25) == F.zeta(1) and F.zeta(3) * F.zeta(3) == F.zeta(6)
+    for k, name in ((6.0, "float"), (Fraction(6), "Fraction"), (True, "bool")):
+        with pytest.raises(TypeError) as info:
+            F.zeta(k)
+        assert str(info.value) == f"zeta: the exponent must be an int, not {name}"
