@@ -213,27 +213,42 @@ def _parametric_file(path, data):
     return scheme, "affine-box", (name, deltas, depth, data), box, None
 
 
-def _file_results(args, data, valences):
+def _file_results(args, data, valences, out):
     """(results, resolution) of a family file for ``certify family --scheme FILE`` (no --mode, --t, --family)."""
     if args.mode is not None or args.t is not None or args.family != "gamma":
         raise UsageError(f"{args.scheme}: a family file gives the family and the box (no --mode, --t, --family)")
     scheme, weights, k, box, resolution = family_file(args.scheme, data)
     if args.resolution != str(DEFAULT_RESOLUTION):      # given on the command line: it overrides the file's
         resolution = _resolution(args.resolution)
-    return _analyse_file(scheme, weights, k, box, valences, args.max_depth), resolution
+    analyse_one = _analyser(scheme, weights, k, box, args.max_depth)
+    return _kept_on_interrupt(analyse_one, valences, args.out, resolution, out), resolution
 
 
-def _analyse_file(scheme, weights, k, box, valences, max_depth):
-    """The FamilyResult (BoxResult for two parameters) per valence of what :func:`family_file` read."""
+def _analyser(scheme, weights, k, box, max_depth):
+    """N -> the FamilyResult (BoxResult for two parameters) of what :func:`family_file` read."""
     if weights == "affine-box":
         from .family_box import analyse_box
         name, deltas, depth, source = k
-        return [analyse_box(scheme, deltas, box, N, max_depth, name, depth, source) for N in valences]
+        return lambda N: analyse_box(scheme, deltas, box, N, max_depth, name, depth, source)
     if weights == "affine":
         from .family import analyse_affine
         name, delta, source = k
-        return [analyse_affine(scheme, delta, box, N, max_depth, name, source) for N in valences]
-    return [analyse(scheme, k, box, N, max_depth, weights) for N in valences]
+        return lambda N: analyse_affine(scheme, delta, box, N, max_depth, name, source)
+    return lambda N: analyse(scheme, k, box, N, max_depth, weights)
+
+
+def _kept_on_interrupt(analyse_one, valences, out_dir, resolution, out):
+    """[analyse_one(N) for N in valences]; on an interrupt (Ctrl-C) the certificates of the valences analysed
+    before it are written to ``out_dir`` (replayed first, as always) before the interrupt goes on."""
+    done = []
+    try:
+        for N in valences:
+            done.append(analyse_one(N))
+    except KeyboardInterrupt:
+        if out_dir is not None and done:
+            _write(done, out_dir, resolution, out)
+        raise
+    return done
 
 
 def run_family_file(args, data, out=None):
@@ -243,7 +258,8 @@ def run_family_file(args, data, out=None):
     from .cli import parse_valences
     out = sys.stdout if out is None else out
     scheme, weights, k, box, resolution = family_file(args.scheme, data)
-    results = _analyse_file(scheme, weights, k, box, parse_valences(args.N), args.max_depth)
+    results = _kept_on_interrupt(_analyser(scheme, weights, k, box, args.max_depth), parse_valences(args.N),
+                                 args.out, resolution, out)
     for r in results:
         print(json.dumps(_json(r)) if args.json else r.line(), file=out)
     if len(results) > 1 and not args.json and not _boxed(results):
@@ -423,7 +439,7 @@ def family_main(argv, out=None):
             raise UsageError("--max-depth: use 0..30")
         data = family_data(args.scheme)
         if data is not None:
-            results, resolution = _file_results(args, data, valences)
+            results, resolution = _file_results(args, data, valences, out)
         else:
             if args.mode is None or args.t is None:
                 raise UsageError("--mode and --t are required with a scheme (a family file gives them)")
@@ -432,7 +448,8 @@ def family_main(argv, out=None):
                 raise UsageError(f"--mode: {args.mode} (use an integer k >= 2; the theorem also needs k < N/2)")
             resolution = _resolution(args.resolution)
             scheme = load_scheme(args.scheme)
-            results = [analyse(scheme, args.mode, box, N, args.max_depth, args.family) for N in valences]
+            results = _kept_on_interrupt(lambda N: analyse(scheme, args.mode, box, N, args.max_depth, args.family),
+                                         valences, args.out, resolution, out)
     except (UsageError, FamilyError, SchemeError, ValueError) as exc:
         print(f"certify: error: {exc}", file=sys.stderr)
         return 2

@@ -424,3 +424,24 @@ def test_the_replay_uses_both_ends_of_every_coefficient_interval(monkeypatch, si
     for folder in ("novara-romani-mode1", "novara-romani-gamma1-beta1-box"):
         content = json.loads((ROOT / "certificates" / "families" / folder / "N005.json").read_text())["certificate"]
         assert "Condition 5.a, check" in family_refusal(content), folder
+
+
+def test_an_interrupted_family_run_keeps_the_valences_it_finished(tmp_path, monkeypatch, capsys):
+    """Ctrl-C during the second valence of `certify --scheme FILE --N 5,6 --out DIR`: the certificate of N = 5
+    is written (replayed first) and byte-identical to the shipped one, none of N = 6, and the interrupt goes
+    on (certify's main turns it into its one-line message)."""
+    import certify.family_box as FB
+    from certify.cli import main
+    real = FB.analyse_box
+
+    def interrupted(scheme, deltas, box, N, *args):
+        if N == 6:
+            raise KeyboardInterrupt
+        return real(scheme, deltas, box, N, *args)
+    monkeypatch.setattr(FB, "analyse_box", interrupted)
+    path = ROOT / "schemes" / "families" / "novara-romani-gamma1-beta1-box.toml"
+    code = main(["--scheme", str(path), "--N", "5,6", "--out", str(tmp_path)])
+    written = sorted(p.name for p in (tmp_path / "families" / "novara-romani-gamma1-beta1-box").iterdir())
+    assert code != 0 and written == ["N005.json"]
+    assert (tmp_path / "families" / "novara-romani-gamma1-beta1-box" / "N005.json").read_bytes() == (CERTS / "N005.json").read_bytes()
+    assert "interrupted" in capsys.readouterr().err
