@@ -238,8 +238,9 @@ def net_passes(lo, hi):
     below has positive terms), (ii) >= 1/K and (iii) <= K.  The other two inequalities follow for every
     net of the box: P_m <= Q_m and P_{m+1} <= Q_{m+1} give (ii) <= (iii), so (ii) <= (iii) <= K and
     (iii) >= (ii) >= 1/K (docs/mutation-testing.md, run 3); the paper's four ratio bounds hold.  (The same
-    decision as :func:`bounds_pass`, written out here because this is the checker's hottest loop;
-    tests/test_poly_nets.py asserts that they decide alike.)
+    decision as :func:`bounds_pass`: (i) and the bounds written out here because this is the checker's
+    hottest loop, the ratios (ii), (iii) by the shared :func:`_ratios_pass`; tests/test_poly_nets.py asserts
+    that they decide alike.)
     """
     c_hi, l2, l3, h2, h3 = [], [], [], [], []
     for (L0, L1, L2, L3, L4, L5), (H0, H1, H2, H3, H4, H5) in zip(lo, hi):
@@ -259,6 +260,12 @@ def net_passes(lo, hi):
         b2, b3 = h2[m + 1] - l2[m], h3[m + 1] - l3[m]      # upper bounds
         P_lo.append(4 * low - S)
         Q_hi.append(4 * (b2 if b2 > b3 else b3) + S)       # 4 Delta_hi + S
+    return _ratios_pass(P_lo, Q_hi)
+
+
+def _ratios_pass(P_lo, Q_hi):
+    """(ii) >= 1/K and (iii) <= K of Condition 5.a from P_lo[m] <= P_m (>= 1) and Q_hi[m] >= Q_m, m = 0..4
+    (:func:`bounds_pass`): Q_m <= K P_{m+1} and Q_{m+1} <= K P_m, K = 3 + 2 sqrt 2, exactly (as :func:`_le_K`)."""
     for m in range(4):                   # (ii) >= 1/K: Q_m <= K P_{m+1};  (iii) <= K: Q_{m+1} <= K P_m
         for a, b in ((Q_hi[m], P_lo[m + 1]), (Q_hi[m + 1], P_lo[m])):
             d = a - 3 * b                                              # a <= K b, as _le_K
@@ -282,12 +289,7 @@ def bounds_pass(c_hi, low, high):
             return False
         P_lo.append(4 * low[m] - S)
         Q_hi.append(4 * high[m] + S)                       # 4 Delta_hi + S
-    for m in range(4):                   # (ii) >= 1/K: Q_m <= K P_{m+1};  (iii) <= K: Q_{m+1} <= K P_m
-        for a, b in ((Q_hi[m], P_lo[m + 1]), (Q_hi[m + 1], P_lo[m])):
-            d = a - 3 * b                                              # a <= K b, as _le_K
-            if d > 0 and d * d > 8 * b * b:
-                return False
-    return True
+    return _ratios_pass(P_lo, Q_hi)
 
 
 def _check_recorded_net(P, rec_lo, rec_hi, value, part, lo, hi, label):
